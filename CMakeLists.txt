@@ -1,0 +1,35 @@
+cmake_minimum_required(VERSION 3.25)
+project(cncfnn VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(Warnings)
+
+option(CNCFNN_BUILD_TESTS "Build the tests" ON)
+option(CNCFNN_BUILD_BENCHMARKS "Build the benchmarks" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+# Folders are dependency layers: core links only Eigen; config, sim, hal, daemon
+# sit above it. The targets make the layering impossible to break.
+add_subdirectory(core)
+add_subdirectory(config)
+add_subdirectory(sim)
+add_subdirectory(hal)
+add_subdirectory(daemon)
+add_subdirectory(tools)
+
+if(CNCFNN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(CNCFNN_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,8 @@
+# cncfnn_core: the algorithms (network, learning, conditioning, controllers,
+# supervisor logic). Links only Eigen: no I/O, no logging, no YAML.
+add_library(cncfnn_core STATIC
+  learning_phase.cpp
+)
+target_include_directories(cncfnn_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(cncfnn_core PUBLIC Eigen3::Eigen)
+cncfnn_set_warnings(cncfnn_core)

@@ -1,0 +1,1 @@
+cncfnn_add_test(test_learning_phase SOURCES learning_phase_test.cpp LIBS cncfnn_core)
