@@ -167,13 +167,18 @@ void Fnn5Membership::gradient(double x, Fnn5Gradient& out) const noexcept {
   }
 }
 
-Fnn5Membership::Extrema Fnn5Membership::extrema() const noexcept {
+Fnn5Membership::Extrema Fnn5Membership::extrema(double from, double to) const noexcept {
+  double lo = std::max(from, lower());
+  double hi = std::min(to, upper());
+  if (!(lo < hi)) {
+    lo = lower();
+    hi = upper();
+  }
   // Cells no wider than an eighth of a component's sigma, so each bump of
   // raw() spans several samples; every local extremum on the grid is refined.
   const int cells = std::max(kCellsPerComponent * (count_ - 1),
                              static_cast<int>(std::ceil(4.0 * kCellsPerComponent / ratio_)));
-  const double lo = lower();
-  const double step = (upper() - lo) / cells;
+  const double step = (hi - lo) / cells;
   // Safeguarded Newton on raw'(x) = 0 inside [a, b] where raw' changes sign.
   auto stationary = [&](double a, double b, double x) {
     double fa = raw_derivative(a);
@@ -209,7 +214,7 @@ Fnn5Membership::Extrema Fnn5Membership::extrema() const noexcept {
       e.max_x = x;
     }
   };
-  consider(upper(), raw(upper()));
+  consider(hi, raw(hi));
   double d_prev = raw_derivative(lo);
   for (int i = 1; i <= cells; ++i) {
     const double b = lo + step * i;
@@ -225,8 +230,9 @@ Fnn5Membership::Extrema Fnn5Membership::extrema() const noexcept {
   return e;
 }
 
-Fnn5NormaliseResult Fnn5Membership::normalise(Fnn5Normalisation mode) noexcept {
-  const Extrema e = extrema();
+Fnn5NormaliseResult Fnn5Membership::normalise(Fnn5Normalisation mode, double from,
+                                              double to) noexcept {
+  const Extrema e = extrema(from, to);
   double shift = e.min_value;
   double top = e.max_value;
   if (mode == Fnn5Normalisation::kContainUnit) {

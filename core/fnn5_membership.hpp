@@ -87,11 +87,18 @@ class Fnn5Membership {
     double max_value;
     double max_x;
   };
-  [[nodiscard]] Extrema extrema() const noexcept;
+  [[nodiscard]] Extrema extrema() const noexcept { return extrema(lower(), upper()); }
+  /// The same over [from, to] (clipped to the interval; whole interval if empty).
+  [[nodiscard]] Extrema extrema(double from, double to) const noexcept;
 
   /// Renormalise into [0, 1] on the interval (eq. 22). Leaves the term
   /// unchanged (applied = false) if its range is below 1e-12.
-  Fnn5NormaliseResult normalise(Fnn5Normalisation mode) noexcept;
+  Fnn5NormaliseResult normalise(Fnn5Normalisation mode) noexcept {
+    return normalise(mode, lower(), upper());
+  }
+  /// The same, with the extrema taken over [from, to] clipped to the interval:
+  /// a network normalises over the part of the interval its input can reach.
+  Fnn5NormaliseResult normalise(Fnn5Normalisation mode, double from, double to) noexcept;
 
   [[nodiscard]] double centre() const noexcept { return centre_; }
   [[nodiscard]] double sigma() const noexcept { return sigma_; }

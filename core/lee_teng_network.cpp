@@ -266,12 +266,16 @@ void LeeTengNetwork::normalise_memberships() noexcept {
     if (term.kind != LeeTengTermKind::kFnn5) {
       continue;
     }
-    const Fnn5NormaliseResult r = term.fnn5.normalise(normalisation_);
+    // Over the part of the term's interval inside the input's range: outside
+    // it no sample constrains the expansion, and its extrema there would set
+    // the shift from values the network never sees.
+    const int i = term_input_[t];
+    const LeeTengInputSpec& in = inputs_[static_cast<std::size_t>(i)];
+    const Fnn5NormaliseResult r = term.fnn5.normalise(normalisation_, in.lower, in.upper);
     if (!r.applied) {
       continue;
     }
     // Eq. (22): the scale moves into w45 of every rule that uses the term.
-    const int i = term_input_[t];
     for (int j = 0; j < rule_count_; ++j) {
       if (rule_terms_[static_cast<std::size_t>(j * n + i)] == static_cast<int>(t)) {
         w45_[static_cast<std::size_t>(j)] *= r.scale;

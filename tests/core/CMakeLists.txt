@@ -1,3 +1,4 @@
 cncfnn_add_test(test_learning_phase SOURCES learning_phase_test.cpp LIBS cncfnn_core)
 cncfnn_add_test(test_fnn5_membership SOURCES fnn5_membership_test.cpp LIBS cncfnn_core)
 cncfnn_add_test(test_lee_teng_network SOURCES lee_teng_network_test.cpp LIBS cncfnn_core)
+cncfnn_add_test(test_gain_phase_margin SOURCES gain_phase_margin_test.cpp LIBS cncfnn_core)
