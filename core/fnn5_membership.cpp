@@ -127,18 +127,35 @@ double Fnn5Membership::raw_second_derivative(double x) const noexcept {
   return sum;
 }
 
-bool Fnn5Membership::clamped(double x, double raw_value) const noexcept {
+bool Fnn5Membership::clamped(double x, double value) const noexcept {
   const bool outside = x < lower() || x > upper();
-  return outside && (raw_value < 0.0 || raw_value > 1.0);
+  return outside && (value < 0.0 || value > 1.0);
+}
+
+double Fnn5Membership::unclamped_value(double x) const noexcept {
+  if (form_ == Fnn5Form::kExpansion) {
+    return raw(x);
+  }
+  const double lo = raw(centre_ + sigma_ * t_lo_);
+  const double range = raw(centre_ + sigma_ * t_hi_) - lo;
+  return range > 0.0 ? (raw(x) - lo) / range : 0.0;
 }
 
 double Fnn5Membership::value(double x) const noexcept {
-  const double r = raw(x);
-  return clamped(x, r) ? std::clamp(r, 0.0, 1.0) : r;
+  const double v = unclamped_value(x);
+  return clamped(x, v) ? std::clamp(v, 0.0, 1.0) : v;
 }
 
 double Fnn5Membership::derivative(double x) const noexcept {
-  return clamped(x, raw(x)) ? 0.0 : raw_derivative(x);
+  const double v = unclamped_value(x);
+  if (clamped(x, v)) {
+    return 0.0;
+  }
+  if (form_ == Fnn5Form::kExpansion) {
+    return raw_derivative(x);
+  }
+  const double range = raw(centre_ + sigma_ * t_hi_) - raw(centre_ + sigma_ * t_lo_);
+  return range > 0.0 ? raw_derivative(x) / range : 0.0;
 }
 
 void Fnn5Membership::gradient(double x, Fnn5Gradient& out) const noexcept {
@@ -148,23 +165,54 @@ void Fnn5Membership::gradient(double x, Fnn5Gradient& out) const noexcept {
   for (int k = 0; k < count_; ++k) {
     out.d_weights[static_cast<std::size_t>(k)] = 0.0;
   }
-  if (clamped(x, raw(x))) {
+  const double v = unclamped_value(x);
+  if (clamped(x, v)) {
     return;
   }
-  // g_k = exp(-u^2 / (r sigma)^2), u = x - centre - sigma a_k.
+  double range = 1.0;
+  if (form_ == Fnn5Form::kNormalised) {
+    range = raw(centre_ + sigma_ * t_hi_) - raw(centre_ + sigma_ * t_lo_);
+    if (!(range > 0.0)) {
+      return;
+    }
+  } else {
+    out.d_zeta = 1.0;
+  }
+  // g_k = exp(-u^2 / (r sigma)^2), u = x - centre - sigma a_k. In the
+  // normalised form e(x_lo), e(x_hi) depend on the weights only (x_lo, x_hi
+  // move with centre and sigma).
   const double s = component_sigma();
   const double inv_s2 = 1.0 / (s * s);
-  out.d_zeta = 1.0;
+  const double r2 = ratio_ * ratio_;
   for (int k = 0; k < count_; ++k) {
     const double a = offset(k, count_);
     const double u = x - centre_ - sigma_ * a;
     const double g = std::exp(-u * u * inv_s2);
     const double w = weights_[static_cast<std::size_t>(k)];
-    out.d_weights[static_cast<std::size_t>(k)] = g;
-    out.d_centre += w * g * 2.0 * u * inv_s2;
+    double dw = g;
+    if (form_ == Fnn5Form::kNormalised) {
+      const double g_lo = std::exp(-(t_lo_ - a) * (t_lo_ - a) / r2);
+      const double g_hi = std::exp(-(t_hi_ - a) * (t_hi_ - a) / r2);
+      dw = (g - g_lo - v * (g_hi - g_lo)) / range;
+    }
+    out.d_weights[static_cast<std::size_t>(k)] = dw;
+    out.d_centre += w * g * 2.0 * u * inv_s2 / range;
     // d/dsigma of -u^2 / (r^2 sigma^2) = 2 u a / (r sigma)^2 + 2 u^2 / (r^2 sigma^3).
-    out.d_sigma += w * g * (2.0 * u * a * inv_s2 + 2.0 * u * u * inv_s2 / sigma_);
+    out.d_sigma += w * g * (2.0 * u * a * inv_s2 + 2.0 * u * u * inv_s2 / sigma_) / range;
   }
+}
+
+void Fnn5Membership::set_form(Fnn5Form form) noexcept {
+  form_ = form;
+  if (form_ == Fnn5Form::kNormalised) {
+    locate_extrema(lower(), upper());
+  }
+}
+
+void Fnn5Membership::locate_extrema(double from, double to) noexcept {
+  const Extrema e = extrema(from, to);
+  t_lo_ = (e.min_x - centre_) / sigma_;
+  t_hi_ = (e.max_x - centre_) / sigma_;
 }
 
 Fnn5Membership::Extrema Fnn5Membership::extrema(double from, double to) const noexcept {
@@ -232,6 +280,10 @@ Fnn5Membership::Extrema Fnn5Membership::extrema(double from, double to) const no
 
 Fnn5NormaliseResult Fnn5Membership::normalise(Fnn5Normalisation mode, double from,
                                               double to) noexcept {
+  if (form_ == Fnn5Form::kNormalised) {
+    locate_extrema(from, to);  // kMinMax by construction; kContainUnit does not apply
+    return {};
+  }
   const Extrema e = extrema(from, to);
   double shift = e.min_value;
   double top = e.max_value;

@@ -15,6 +15,19 @@ enum class Fnn5Normalisation {
   kContainUnit,
 };
 
+/// Where the eq. (22) normalisation lives.
+enum class Fnn5Form {
+  /// value = zeta + sum_k w23_k g_k(x) (eq. 3). normalise() rescales the
+  /// weights and the owner moves the scale into w45 (the paper's wording).
+  kExpansion,
+  /// value = (e(x) - e(x_lo)) / (e(x_hi) - e(x_lo)), e = sum_k w23_k g_k, with
+  /// x_lo, x_hi the arg-min and arg-max of e over the interval found by the
+  /// last normalise() (stored relative to centre and sigma). Eq. (22) built
+  /// into the term: exactly in [0, 1] after each normalise(), smooth in every
+  /// parameter, and learning never fights a later rescaling. zeta is unused.
+  kNormalised,
+};
+
 /// Result of a normalisation: value_new = (value_old - shift) / scale on the
 /// interval. A caller whose output is linear in this term (product t-norm)
 /// keeps its output unchanged up to the shift by multiplying the consequent
@@ -76,6 +89,10 @@ class Fnn5Membership {
   /// where the value is clamped (outside the interval and outside [0, 1]).
   void gradient(double x, Fnn5Gradient& out) const noexcept;
 
+  /// Switch form; kNormalised locates the extrema over the whole interval.
+  void set_form(Fnn5Form form) noexcept;
+  [[nodiscard]] Fnn5Form form() const noexcept { return form_; }
+
   /// The unclamped expansion zeta + sum_k w23_k g_k(x).
   [[nodiscard]] double raw(double x) const noexcept;
 
@@ -91,8 +108,10 @@ class Fnn5Membership {
   /// The same over [from, to] (clipped to the interval; whole interval if empty).
   [[nodiscard]] Extrema extrema(double from, double to) const noexcept;
 
-  /// Renormalise into [0, 1] on the interval (eq. 22). Leaves the term
-  /// unchanged (applied = false) if its range is below 1e-12.
+  /// Renormalise into [0, 1] on the interval (eq. 22). kExpansion: rescales
+  /// the weights and zeta (applied = true) unless the range is below 1e-12.
+  /// kNormalised: re-locates x_lo and x_hi; the owner has nothing to move
+  /// (applied = false).
   Fnn5NormaliseResult normalise(Fnn5Normalisation mode) noexcept {
     return normalise(mode, lower(), upper());
   }
@@ -122,7 +141,9 @@ class Fnn5Membership {
   void set_sigma(double sigma) noexcept { sigma_ = sigma > 1e-9 ? sigma : 1e-9; }
 
  private:
-  [[nodiscard]] bool clamped(double x, double raw_value) const noexcept;
+  [[nodiscard]] bool clamped(double x, double value) const noexcept;
+  [[nodiscard]] double unclamped_value(double x) const noexcept;
+  void locate_extrema(double from, double to) noexcept;
   [[nodiscard]] double raw_derivative(double x) const noexcept;
   [[nodiscard]] double raw_second_derivative(double x) const noexcept;
 
@@ -131,6 +152,9 @@ class Fnn5Membership {
   double ratio_ = kDefaultComponentSigmaRatio;
   double zeta_ = 0.0;
   int count_ = kDefaultComponents;
+  Fnn5Form form_ = Fnn5Form::kExpansion;
+  double t_lo_ = -2.0;  // arg-min / arg-max of the expansion, in (x - centre) / sigma
+  double t_hi_ = 0.0;
   std::array<double, kMaxComponents> weights_{};
 };
 

@@ -1,5 +1,6 @@
 #include "core/lee_teng_network.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <stdexcept>
@@ -49,6 +50,9 @@ LeeTengNetwork::LeeTengNetwork(std::span<const LeeTengInputSpec> inputs,
       if (in.kind == LeeTengTermKind::kFnn5) {
         term.fnn5 = Fnn5Membership(term.centre, term.sigma, options.fnn5_components,
                                    options.fnn5_component_sigma_ratio);
+        term.fnn5.set_form(options.fnn5_form);
+        // Normalise over the reachable part of the interval from the start.
+        (void)term.fnn5.normalise(options.normalisation, in.lower, in.upper);
       }
       terms_.push_back(term);
       term_input_.push_back(static_cast<int>(i));
@@ -221,7 +225,7 @@ LeeTengStep LeeTengNetwork::train_step(std::span<const double> x, double target,
   double scale = 1.0;
   if (sum > 0.0) {
     if (training.rule == LeeTengRateRule::kOptimal) {
-      scale = training.relaxation / sum;
+      scale = std::min(training.relaxation / sum, training.max_rate_scale);
     } else if (!(sum < kTheorem1Limit)) {
       scale = 1.0 / sum;  // eta*: the optimum of Section 3
     }

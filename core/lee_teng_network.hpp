@@ -27,6 +27,9 @@ struct LeeTengOptions {
   int fnn5_components = Fnn5Membership::kDefaultComponents;
   double fnn5_component_sigma_ratio = Fnn5Membership::kDefaultComponentSigmaRatio;
   Fnn5Normalisation normalisation = Fnn5Normalisation::kMinMax;
+  /// kNormalised (default): eq. (22) inside each term; kExpansion: the
+  /// paper's eq. (3) terms with the scale moved into w45 on normalisation.
+  Fnn5Form fnn5_form = Fnn5Form::kNormalised;
 };
 
 /// Learning rates per parameter group (the paper's eta_w23 and eta_w45, plus
@@ -53,6 +56,9 @@ struct LeeTengTraining {
   LeeTengRates rates;
   LeeTengRateRule rule = LeeTengRateRule::kGivenWithinTheorem1;
   double relaxation = 1.0;  ///< target of the sum for kOptimal, in (0, 2)
+  /// Cap on the factor applied to the rates: eta* = 1 / sum grows without
+  /// bound where the gradient vanishes (normalised-LMS steps |e| / |grad|).
+  double max_rate_scale = 10.0;
   /// Renormalise FNN5 terms (eq. 22) after each epoch of train_epoch().
   bool normalise_each_epoch = true;
 };

@@ -34,22 +34,21 @@ namespace {
 struct Settings {
   fs::path out = "leeteng-out";
   int epochs = 1000;
-  bool quiet = false;
-  // Exploration knobs (defaults are the documented, fixed choices).
-  std::string rule = "given";
+  // The fixed, documented choices (docs/reproduction-lee-teng.md); the
+  // options exist to show how sensitive the figures are to them.
+  double sigma_per_spacing = 1.0;  // term sigma / centre spacing
+  int components = 9;              // FNN5: N small Gaussians per term
+  double ratio = 0.6;              // FNN5: component sigma / term sigma
+  // FNN (eq. 1): given rates within Theorem 1; w, then centre and sigma.
+  double fnn_rate = 0.5;
+  double fnn_shape_rate = 0.03;
+  // FNN5: eta* of Section 3 (sum = relaxation) from base rates 0.1 for w23
+  // and w45, at most max_rate_scale times the base; eq. (22) refreshed after
+  // every epoch.
+  double fnn5_rate = 0.1;
   double relaxation = 1.0;
-  std::string normalisation = "minmax";
-  double sigma_per_spacing = 1.0;
-  double rate = 0.5;
-  double shape_rate = 0.1;
-  double gpm_rate = 0.1;
-  double ratio = 0.6;
-  int components = 9;
-  // Per-epoch eq. (22) normalisation destabilises training (see
-  // docs/lee-teng.md); off by default, the membership range is reported.
-  bool normalise = false;
-  int final_epochs = 0;
-  int step_points = 41;
+  double max_rate_scale = 50.0;
+  bool normalise = true;
   int gpm_terms = 5;
   int gpm_epochs = 3000;
 };
@@ -166,17 +165,15 @@ int run_example1(const Settings& s) {
 }
 
 // ------------------------------------------------------------ Examples 2, 3
-int g_step_points = 41;
 struct Dataset {
   Eigen::MatrixXd x;
   Eigen::VectorXd y;
 };
 
 // Example 2 (our choice, the paper leaves it open): the unit step
-// y = 0 for x < 0, 1 for x > 0 on [-1, 1], sampled at the 100 cell midpoints
-// x_p = -1 + (p + 0.5) / 50 (no sample on the jump itself).
+// y = 0 for x < 0, 1 for x >= 0 on [-1, 1], 41 samples x_p = -1 + 0.05 p.
 Dataset step_dataset() {
-  const int kPoints = g_step_points;
+  constexpr int kPoints = 41;
   Dataset d{Eigen::MatrixXd(kPoints, 1), Eigen::VectorXd(kPoints)};
   for (int p = 0; p < kPoints; ++p) {
     const double x = -1.0 + p * 2.0 / (kPoints - 1);
@@ -217,26 +214,20 @@ Curve train(const Settings& s, const Dataset& data, const Config& c) {
   options.sigma_per_spacing = s.sigma_per_spacing;
   options.fnn5_components = s.components;
   options.fnn5_component_sigma_ratio = s.ratio;
-  options.normalisation = s.normalisation == "minmax" ? cncfnn::core::Fnn5Normalisation::kMinMax
-                                                      : cncfnn::core::Fnn5Normalisation::kContainUnit;
   LeeTengNetwork net(inputs, options);
   LeeTengTraining training;
-  training.rule = s.rule == "optimal" ? LeeTengRateRule::kOptimal
-                                      : LeeTengRateRule::kGivenWithinTheorem1;
-  training.relaxation = s.relaxation;
   training.normalise_each_epoch = s.normalise;
   if (c.kind == LeeTengTermKind::kGaussian) {
-    training.rates = {s.rate, 0.0, 0.0, s.shape_rate, s.shape_rate};  // FNN: w, m, sigma
+    training.rule = LeeTengRateRule::kGivenWithinTheorem1;
+    training.rates = {s.fnn_rate, 0.0, 0.0, s.fnn_shape_rate, s.fnn_shape_rate};
   } else {
-    training.rates = {s.rate, s.rate, 0.0, 0.0, 0.0};  // FNN5: w45, w23 (paper)
+    training.rule = LeeTengRateRule::kOptimal;
+    training.relaxation = s.relaxation;
+    training.max_rate_scale = s.max_rate_scale;
+    training.rates = {s.fnn5_rate, s.fnn5_rate, 0.0, 0.0, 0.0};  // w45, w23 (paper)
   }
   Curve curve{c.label, {}, 0.0};
   for (int e = 0; e < s.epochs; ++e) {
-    if (c.kind == LeeTengTermKind::kFnn5 && s.final_epochs > 0 && e == s.epochs - s.final_epochs) {
-      net.normalise_memberships();
-      training.rates.w23 = 0.0;
-      training.normalise_each_epoch = false;
-    }
     curve.worst_convergence_sum = std::max(curve.worst_convergence_sum,
                                            net.train_epoch(data.x, data.y, training));
     curve.mse.push_back(net.mse(data.x, data.y));
@@ -357,10 +348,10 @@ Mapping train_mapping(const Settings& s, const DeadTimePlant& plant, int& solved
   options.sigma_per_spacing = s.sigma_per_spacing;
   Mapping m{LeeTengNetwork(inputs, options), LeeTengNetwork(inputs, options)};
   LeeTengTraining training;
-  training.rates = {s.gpm_rate, s.gpm_rate, 0.0, 0.0, 0.0};
-  training.rule = s.rule == "optimal" ? LeeTengRateRule::kOptimal
-                                      : LeeTengRateRule::kGivenWithinTheorem1;
+  training.rates = {s.fnn5_rate, s.fnn5_rate, 0.0, 0.0, 0.0};
+  training.rule = LeeTengRateRule::kOptimal;
   training.relaxation = s.relaxation;
+  training.max_rate_scale = s.max_rate_scale;
   training.normalise_each_epoch = s.normalise;
   for (int e = 0; e < s.gpm_epochs; ++e) {
     m.kc.train_epoch(x, kc, training);
@@ -451,24 +442,21 @@ int main(int argc, char** argv) {
   Settings s;
   app.add_option("--out", s.out, "output directory")->capture_default_str();
   app.add_option("--epochs", s.epochs, "epochs for examples 2 and 3")->capture_default_str();
-  app.add_option("--rule", s.rule, "given | optimal");
-  app.add_option("--final-epochs", s.final_epochs);
-  app.add_option("--step-points", g_step_points);
-  app.add_option("--relaxation", s.relaxation);
-  app.add_option("--normalisation", s.normalisation, "minmax | contain");
-  app.add_option("--normalise", s.normalise);
-  app.add_option("--sigma-per-spacing", s.sigma_per_spacing);
-  app.add_option("--rate", s.rate);
-  app.add_option("--shape-rate", s.shape_rate);
-  app.add_option("--ratio", s.ratio);
-  app.add_option("--components", s.components);
+  app.add_option("--sigma-per-spacing", s.sigma_per_spacing)->capture_default_str();
+  app.add_option("--components", s.components, "FNN5 components per term")->capture_default_str();
+  app.add_option("--ratio", s.ratio, "FNN5 component sigma / term sigma")->capture_default_str();
+  app.add_option("--fnn-rate", s.fnn_rate)->capture_default_str();
+  app.add_option("--fnn-shape-rate", s.fnn_shape_rate)->capture_default_str();
+  app.add_option("--fnn5-rate", s.fnn5_rate)->capture_default_str();
+  app.add_option("--relaxation", s.relaxation, "FNN5 eta* target sum")->capture_default_str();
+  app.add_option("--max-rate-scale", s.max_rate_scale)->capture_default_str();
+  app.add_option("--normalise", s.normalise, "refresh eq. (22) every epoch")->capture_default_str();
+  app.add_option("--gpm-terms", s.gpm_terms, "terms per input of the Table 1 FNN5")->capture_default_str();
+  app.add_option("--gpm-epochs", s.gpm_epochs)->capture_default_str();
   auto* ex1 = app.add_subcommand("example1", "Gaussian from 17 small Gaussians");
   auto* ex2 = app.add_subcommand("example2", "step function, FNN vs FNN5");
   auto* ex3 = app.add_subcommand("example3", "2-D function, FNN vs FNN5");
   auto* gpm = app.add_subcommand("gpm", "Table 1: PI from gain and phase margins");
-  app.add_option("--gpm-terms", s.gpm_terms);
-  app.add_option("--gpm-rate", s.gpm_rate);
-  app.add_option("--gpm-epochs", s.gpm_epochs);
   auto* all = app.add_subcommand("all", "everything");
   app.require_subcommand(1, 5);
   CLI11_PARSE(app, argc, argv);

@@ -132,6 +132,40 @@ TEST(Fnn5Membership, ParameterGradientMatchesCentralDifference) {
   }
 }
 
+TEST(Fnn5Membership, NormalisedFormIsExactlyMinMaxScaledAndItsGradientMatchesCentralDifference) {
+  std::mt19937 rng(17);
+  Fnn5Membership base = random_term(rng, 9);
+  Fnn5Membership expansion = base;
+  (void)expansion.normalise(Fnn5Normalisation::kMinMax);
+  base.set_form(Fnn5Form::kNormalised);
+  for (double x = base.lower(); x <= base.upper(); x += 0.01) {
+    EXPECT_NEAR(base.value(x), expansion.value(x), 1e-9) << "x = " << x;
+  }
+  const double h = 1e-6;
+  Fnn5Gradient g;
+  for (double x = base.lower() + 0.013; x < base.upper(); x += 0.17) {
+    base.gradient(x, g);
+    auto at = [&](auto&& mutate) {
+      Fnn5Membership plus = base;
+      Fnn5Membership minus = base;
+      mutate(plus, h);
+      mutate(minus, -h);
+      return (plus.value(x) - minus.value(x)) / (2.0 * h);
+    };
+    EXPECT_NEAR(g.d_centre, at([](Fnn5Membership& m, double d) { m.set_centre(m.centre() + d); }), 1e-6);
+    EXPECT_NEAR(g.d_sigma, at([](Fnn5Membership& m, double d) { m.set_sigma(m.sigma() + d); }), 1e-6);
+    EXPECT_EQ(g.d_zeta, 0.0);
+    for (int k = 0; k < base.component_count(); ++k) {
+      EXPECT_NEAR(g.d_weights[static_cast<std::size_t>(k)],
+                  at([k](Fnn5Membership& m, double d) { m.weights()[static_cast<std::size_t>(k)] += d; }),
+                  1e-6)
+          << "weight " << k << " at x = " << x;
+    }
+    const double fd = central([&](double v) { return base.value(v); }, x, 1e-6);
+    EXPECT_NEAR(base.derivative(x), fd, 1e-6 * (1.0 + std::abs(fd)));
+  }
+}
+
 TEST(Fnn5Membership, OutsideItsIntervalTheValueIsClampedAndHasNoGradient) {
   const std::array<double, 3> w{0.0, 0.0, 0.0};
   const Fnn5Membership negative(0.0, 1.0, 0.6, w, -0.3);  // tails go to zeta = -0.3

@@ -158,6 +158,7 @@ TEST(LeeTengNetwork, NormalisationPutsEveryFnn5TermInUnitIntervalAndMovesScaleIn
   const std::array<LeeTengInputSpec, 1> inputs{LeeTengInputSpec{0.0, 1.0, 3, LeeTengTermKind::kFnn5}};
   LeeTengOptions options;
   options.normalisation = Fnn5Normalisation::kContainUnit;
+  options.fnn5_form = Fnn5Form::kExpansion;  // the paper's form: scale moves into w45
   LeeTengNetwork net(inputs, options);
   std::vector<double> theta(static_cast<std::size_t>(net.parameter_count()));
   net.parameters(theta);
@@ -178,9 +179,33 @@ TEST(LeeTengNetwork, NormalisationPutsEveryFnn5TermInUnitIntervalAndMovesScaleIn
     EXPECT_NEAR(net.evaluate(std::array{x}), before[i++], 1e-12);  // shift 0: output kept
   }
   for (int t = 0; t < 3; ++t) {
-    const auto e = net.fnn5_term(0, t)->extrema();
+    const auto e = net.fnn5_term(0, t)->extrema(0.0, 1.0);  // over the input's range
     EXPECT_GE(e.min_value, -1e-12);
     EXPECT_LE(e.max_value, 1.0 + 1e-12);
+  }
+}
+
+TEST(LeeTengNetwork, NormalisedFormKeepsEveryMembershipInUnitIntervalThroughTraining) {
+  LeeTengNetwork net = mixed_network();  // default: eq. (22) built into each FNN5 term
+  Eigen::MatrixXd xs(25, 2);
+  Eigen::VectorXd ys(25);
+  for (int s = 0; s < 25; ++s) {
+    xs(s, 0) = -1.0 + 0.5 * (s / 5);
+    xs(s, 1) = 0.5 * (s % 5);
+    ys(s) = 3.0 * target_fn(xs(s, 0), xs(s, 1));
+  }
+  LeeTengTraining training;
+  training.rule = LeeTengRateRule::kOptimal;
+  for (int epoch = 0; epoch < 50; ++epoch) {
+    (void)net.train_epoch(xs, ys, training);
+    for (int t = 0; t < 3; ++t) {
+      for (int i = 0; i <= 400; ++i) {
+        const double x = 2.0 * i / 400.0;  // input 1 spans [0, 2]
+        const double v = net.membership(1, t, x);
+        ASSERT_GE(v, -1e-9) << "epoch " << epoch << " term " << t << " x " << x;
+        ASSERT_LE(v, 1.0 + 1e-9) << "epoch " << epoch << " term " << t << " x " << x;
+      }
+    }
   }
 }
 
