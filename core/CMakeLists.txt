@@ -2,6 +2,15 @@
 # supervisor logic). Links only Eigen: no I/O, no logging, no YAML.
 add_library(cncfnn_core STATIC
   learning_phase.cpp
+  fnn_shape.cpp
+  fnn_params.cpp
+  fnn_defaults.cpp
+  fnn_network.cpp
+  recursive_least_squares.cpp
+  combined_learning_config.cpp
+  combined_learner.cpp
+  fnn_model.cpp
+  fnn_feed_controller.cpp
 )
 target_include_directories(cncfnn_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cncfnn_core PUBLIC Eigen3::Eigen)

@@ -1,0 +1,160 @@
+#include "core/fnn_feed_controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace cncfnn::core {
+
+namespace {
+
+void positive(std::vector<std::string>& out, const char* name, double v, double hi) {
+  if (!(v > 0.0) || !(v <= hi)) {
+    std::ostringstream s;
+    s << name << " = " << v << ": must be in (0, " << hi << "]";
+    out.push_back(s.str());
+  }
+}
+
+FnnShape controller_shape(TNorm tnorm) {
+  FnnShape s;
+  s.inputs = 2;
+  s.terms = 7;
+  s.outputs = 1;
+  s.tnorm = tnorm;
+  return s;
+}
+
+FnnFeedControllerConfig validated(const FnnFeedControllerConfig& c) {
+  const auto p = c.problems();
+  if (!p.empty()) {
+    std::string msg = "fnn controller config:";
+    for (const auto& s : p) msg += "\n  " + s;
+    throw std::invalid_argument(msg);
+  }
+  return c;
+}
+
+}  // namespace
+
+std::vector<std::string> FnnFeedControllerConfig::problems() const {
+  std::vector<std::string> p;
+  positive(p, "period_s", period_s, 10.0);
+  positive(p, "error_range_n", error_range_n, 1e6);
+  positive(p, "error_rate_range_n_per_s", error_rate_range_n_per_s, 1e9);
+  positive(p, "output_gain_pct", output_gain_pct, 100.0);
+  positive(p, "feedback_error_gain_pct_per_n", feedback_error_gain_pct_per_n, 100.0);
+  positive(p, "override_max_pct", override_max_pct, 254.0);
+  for (const auto& s : learning_config.problems()) p.push_back("learning." + s);
+  return p;
+}
+
+FnnModel FnnFeedControllerConfig::default_model() const {
+  return make_default_model(controller_shape(tnorm),
+                            {kUniverse / error_range_n, kUniverse / error_rate_range_n_per_s},
+                            {output_gain_pct});
+}
+
+FnnFeedController::FnnFeedController(const FnnFeedControllerConfig& config)
+    : config_(validated(config)),
+      network_(controller_shape(config.tnorm), config_.default_model().params),
+      learner_(network_, config_.learning_config),
+      we_initial_(network_.params().we),
+      good_params_(network_.params()) {}
+
+std::string_view FnnFeedController::name() const noexcept {
+  return config_.learning ? "fnn" : "fuzzy";
+}
+
+void FnnFeedController::reset(double /*override_pct*/) noexcept {
+  // The override is integrated from the CNC's applied value, so only the
+  // derivative input needs a fresh start.
+  have_last_force_ = false;
+}
+
+FeedControlOutput FnnFeedController::step(const FeedControlInput& in) noexcept {
+  FeedControlOutput out;
+  out.override_pct = in.applied_override_pct;
+  if (!std::isfinite(in.force_n) || !std::isfinite(in.reference_n) ||
+      !std::isfinite(in.applied_override_pct)) {
+    // Hold: never move the feed on a value we cannot trust.
+    out.flags |= kControllerFlagBadInput;
+    if (!std::isfinite(out.override_pct)) out.override_pct = 0.0;
+    have_last_force_ = false;
+    return out;
+  }
+  const double e = in.force_n - in.reference_n;
+  const double ec = have_last_force_ && in.dt_s > 0.0 ? (in.force_n - last_force_n_) / in.dt_s : 0.0;
+  last_force_n_ = in.force_n;
+  have_last_force_ = true;
+  x_(0) = e;
+  x_(1) = ec;
+  const double delta = network_.forward(x_)(0);
+  if ((network_.forward_flags() & kForwardFlagBadInput) != 0) out.flags |= kControllerFlagBadInput;
+  out.override_pct = std::clamp(in.applied_override_pct + delta, 0.0, config_.override_max_pct);
+
+  const double learn_signal = -config_.feedback_error_gain_pct_per_n * e;
+  out.cost = 0.5 * learn_signal * learn_signal;
+  if (config_.learning && in.learning_allowed) {
+    out_err_(0) = learn_signal;
+    const LearnResult r = learner_.learn(network_, out_err_);
+    out.phase = r.phase;
+    out.flags |= r.flags;
+  } else {
+    out.phase = LearningPhase::kFrozen;
+  }
+  return out;
+}
+
+void FnnFeedController::load_model(const FnnModel& model) {
+  model.validate();
+  if (model.shape.inputs != 2 || model.shape.outputs != 1 ||
+      model.shape.rules() != network_.rules() || model.shape.tnorm != network_.shape().tnorm ||
+      model.shape.membership != network_.shape().membership) {
+    throw std::invalid_argument("model shape (" + std::to_string(model.shape.inputs) + " inputs, " +
+                                std::to_string(model.shape.terms) + " terms, " +
+                                std::to_string(model.shape.outputs) + " outputs, t-norm " +
+                                std::string(to_string(model.shape.tnorm)) +
+                                ") does not fit the feed controller (2 inputs, 7 terms, 1 output, t-norm " +
+                                std::string(to_string(network_.shape().tnorm)) + ")");
+  }
+  network_.set_params(model.params);
+  we_initial_ = model.we_initial;
+  learner_.reset();
+  learner_.set_state(model.learner);
+  if (!model.covariance.empty()) learner_.mutable_rls(0).set_covariance(model.covariance[0]);
+  good_params_ = network_.params();
+}
+
+FnnModel FnnFeedController::model() const {
+  FnnModel m;
+  m.shape = network_.shape();
+  m.params = network_.params();
+  m.we_initial = we_initial_;
+  m.learner = learner_.state();
+  m.covariance.push_back(learner_.rls(0).covariance());
+  return m;
+}
+
+void FnnFeedController::checkpoint() noexcept {
+  const FnnParams& p = network_.params();
+  good_params_.wa = p.wa;
+  good_params_.centre = p.centre;
+  good_params_.sigma = p.sigma;
+  good_params_.we = p.we;
+  good_params_.wf = p.wf;
+}
+
+void FnnFeedController::restore_checkpoint() noexcept {
+  FnnParams& p = network_.mutable_params();
+  p.wa = good_params_.wa;
+  p.centre = good_params_.centre;
+  p.sigma = good_params_.sigma;
+  p.we = good_params_.we;
+  p.wf = good_params_.wf;
+  learner_.reset();
+  have_last_force_ = false;
+}
+
+}  // namespace cncfnn::core

@@ -1,0 +1,82 @@
+#pragma once
+// Feed-rate control with the Zhou FNN (Section 5 of the paper):
+//   inputs   e  = F_m - F_r              (N; sign convention of fnn_defaults.hpp)
+//            ec = (F_m,k - F_m,k-1) / dt (N/s; a rate, so wa does not hide dt)
+//   output   o  = override change this step (%), so the override register
+//            integrates it: V_com = V_k + dV_k (eq. 57), from the override the
+//            CNC actually applied (bumpless, no wind-up past the supervisor).
+//   learning feedback-error learning: the output should have been lower by
+//            K_e e, so the learner's output error is -K_e e and E = (K_e e)^2/2
+//            (NOTES.md item 7: eps_ebp = 0.01 is about 9.4 N of error).
+// With learning off the same class is the fixed Table-1 "fuzzy" controller.
+//
+// The output gain wf is per controller step. The step period is this
+// controller's own configured period (period_s), stated next to the gain, not
+// the daemon's thread period.
+
+#include <string_view>
+
+#include <Eigen/Core>
+
+#include "core/combined_learner.hpp"
+#include "core/combined_learning_config.hpp"
+#include "core/feed_controller.hpp"
+#include "core/fnn_model.hpp"
+#include "core/fnn_network.hpp"
+
+namespace cncfnn::core {
+
+struct FnnFeedControllerConfig {
+  bool learning = true;                     ///< false: the fixed Table-1 fuzzy controller
+  TNorm tnorm = TNorm::kMin;
+  double period_s = 0.008;                  ///< controller step period the gains are meant for
+  double error_range_n = 300.0;             ///< |e| at the universe edge: wa_e = 6 / range
+  double error_rate_range_n_per_s = 20000.0;  ///< |ec| at the universe edge
+  double output_gain_pct = 0.5;             ///< wf: override change per universe unit per step
+  double feedback_error_gain_pct_per_n = 0.015;  ///< K_e
+  double override_max_pct = 254.0;          ///< request ceiling (the supervisor clamps again)
+  CombinedLearningConfig learning_config;
+
+  /// Every problem as "field = value: must be ..."; empty when valid.
+  [[nodiscard]] std::vector<std::string> problems() const;
+  /// The default model these gains describe (2 inputs, 7 terms, 1 output).
+  [[nodiscard]] FnnModel default_model() const;
+};
+
+class FnnFeedController final : public FeedController {
+ public:
+  /// Throws std::invalid_argument listing every config problem.
+  explicit FnnFeedController(const FnnFeedControllerConfig& config);
+
+  [[nodiscard]] std::string_view name() const noexcept override;
+  void reset(double override_pct) noexcept override;
+  [[nodiscard]] FeedControlOutput step(const FeedControlInput& in) noexcept override;
+
+  /// Warm start. Throws std::invalid_argument if the model does not fit
+  /// (2 inputs, 1 output, same rule count); the controller is unchanged then.
+  void load_model(const FnnModel& model);
+  /// Snapshot of the current model (allocates: not for the real-time path).
+  [[nodiscard]] FnnModel model() const;
+
+  /// Remember the current parameters as the last good model (no allocation).
+  void checkpoint() noexcept;
+  /// Back to the last checkpoint, learner restarted in EBP (no allocation).
+  void restore_checkpoint() noexcept;
+
+  [[nodiscard]] const FnnNetwork& network() const noexcept { return network_; }
+  [[nodiscard]] const CombinedLearner& learner() const noexcept { return learner_; }
+  [[nodiscard]] const FnnFeedControllerConfig& config() const noexcept { return config_; }
+
+ private:
+  FnnFeedControllerConfig config_;
+  FnnNetwork network_;
+  CombinedLearner learner_;
+  Eigen::MatrixXd we_initial_;
+  FnnParams good_params_;
+  Eigen::Vector2d x_{0.0, 0.0};
+  Eigen::Matrix<double, 1, 1> out_err_{0.0};
+  double last_force_n_ = 0.0;
+  bool have_last_force_ = false;
+};
+
+}  // namespace cncfnn::core

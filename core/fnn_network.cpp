@@ -1,0 +1,205 @@
+#include "core/fnn_network.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace cncfnn::core {
+
+FnnNetwork::FnnNetwork(const FnnShape& shape)
+    : shape_(shape), rules_((shape.validate(), shape.rules())), params_(shape) {
+  if (shape.membership != MembershipKind::kGaussian) {
+    throw std::invalid_argument("FnnNetwork: membership '" +
+                                std::string(to_string(shape.membership)) +
+                                "' is not available in this network; use gaussian");
+  }
+  const int n = shape_.inputs;
+  int stride = 1;
+  for (int i = n - 1; i >= 0; --i) {
+    stride_[static_cast<std::size_t>(i)] = stride;
+    stride *= shape_.terms;
+  }
+  x_used_ = Eigen::VectorXd::Zero(n);
+  u_ = Eigen::VectorXd::Zero(n);
+  mu_ = Eigen::MatrixXd::Zero(n, shape_.terms);
+  d_ = Eigen::VectorXd::Zero(rules_);
+  argmin_.assign(static_cast<std::size_t>(rules_), 0);
+  p_ = Eigen::VectorXd::Zero(rules_);
+  f_ = Eigen::VectorXd::Zero(shape_.outputs);
+  out_ = Eigen::VectorXd::Zero(shape_.outputs);
+  gf_ = Eigen::VectorXd::Zero(shape_.outputs);
+  dp_ = Eigen::VectorXd::Zero(rules_);
+  dmu_ = Eigen::MatrixXd::Zero(n, shape_.terms);
+}
+
+FnnNetwork::FnnNetwork(const FnnShape& shape, const FnnParams& params) : FnnNetwork(shape) {
+  set_params(params);
+}
+
+void FnnNetwork::set_params(const FnnParams& params) {
+  if (!params.matches(shape_)) {
+    throw std::invalid_argument("FnnNetwork: parameter sizes do not match the network shape");
+  }
+  params_.wa = params.wa;
+  params_.centre = params.centre;
+  params_.sigma = params.sigma;
+  params_.we = params.we;
+  params_.wf = params.wf;
+}
+
+int FnnNetwork::term_of_rule(int rule, int input) const noexcept {
+  return (rule / stride_[static_cast<std::size_t>(input)]) % shape_.terms;
+}
+
+const Eigen::VectorXd& FnnNetwork::forward(const Eigen::Ref<const Eigen::VectorXd>& x) noexcept {
+  const int n = shape_.inputs;
+  flags_ = kForwardFlagNone;
+  // Layers A-B with the defined edge behaviour.
+  for (int i = 0; i < n; ++i) {
+    double xi = x(i);
+    double ui = 0.0;
+    const bool bad = !std::isfinite(xi);
+    if (std::isnan(xi)) {
+      flags_ |= kForwardFlagBadInput;
+      xi = 0.0;
+      ui = 0.0;
+    } else if (std::isinf(xi)) {
+      flags_ |= kForwardFlagBadInput;
+      // Saturate toward the side the gain points to; x_used = 0 keeps wa's gradient finite.
+      ui = (xi > 0) == (params_.wa(i) >= 0) ? kUniverse : -kUniverse;
+      xi = 0.0;
+    } else {
+      ui = params_.wa(i) * xi;
+    }
+    const double clamped = std::clamp(ui, -kUniverse, kUniverse);
+    clamped_[static_cast<std::size_t>(i)] = clamped != ui || bad;
+    if (clamped != ui) flags_ |= kForwardFlagSaturated;
+    x_used_(i) = xi;
+    u_(i) = clamped;
+  }
+  // Layer C.
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < shape_.terms; ++j) {
+      const double r = (u_(i) - params_.centre(i, j)) / params_.sigma(i, j);
+      mu_(i, j) = std::exp(-r * r);
+    }
+  }
+  fire_rules();
+  // Layer E, with the winner-takes-all fallback when nothing fires.
+  firing_sum_ = d_.sum();
+  winner_takes_all_ = !(firing_sum_ >= kMinFiringSum) || !std::isfinite(firing_sum_);
+  if (winner_takes_all_) {
+    flags_ |= kForwardFlagNoFiring;
+    fire_nearest_rule();
+  } else {
+    p_ = d_ / firing_sum_;
+  }
+  // Layers F-G.
+  f_.noalias() = params_.we * p_;
+  out_ = params_.wf.cwiseProduct(f_);
+  return out_;
+}
+
+void FnnNetwork::fire_rules() noexcept {
+  const int n = shape_.inputs;
+  const int t = shape_.terms;
+  std::array<int, kMaxInputs> idx{};
+  for (int l = 0; l < rules_; ++l) {
+    if (shape_.tnorm == TNorm::kMin) {
+      double best = mu_(0, idx[0]);
+      std::uint8_t arg = 0;
+      for (int i = 1; i < n; ++i) {
+        const double v = mu_(i, idx[static_cast<std::size_t>(i)]);
+        if (v < best) {  // strict: a tie keeps the lower input index
+          best = v;
+          arg = static_cast<std::uint8_t>(i);
+        }
+      }
+      d_(l) = best;
+      argmin_[static_cast<std::size_t>(l)] = arg;
+    } else {
+      double prod = 1.0;
+      for (int i = 0; i < n; ++i) prod *= mu_(i, idx[static_cast<std::size_t>(i)]);
+      d_(l) = prod;
+    }
+    // Mixed-radix increment, last input fastest.
+    for (int i = n - 1; i >= 0; --i) {
+      if (++idx[static_cast<std::size_t>(i)] < t) break;
+      idx[static_cast<std::size_t>(i)] = 0;
+    }
+  }
+}
+
+void FnnNetwork::fire_nearest_rule() noexcept {
+  int rule = 0;
+  for (int i = 0; i < shape_.inputs; ++i) {
+    int best = 0;
+    double best_dist = std::numeric_limits<double>::infinity();
+    for (int j = 0; j < shape_.terms; ++j) {
+      const double dist = std::abs(u_(i) - params_.centre(i, j));
+      if (dist < best_dist) {
+        best_dist = dist;
+        best = j;
+      }
+    }
+    rule += best * stride_[static_cast<std::size_t>(i)];
+  }
+  p_.setZero();
+  p_(rule) = 1.0;
+}
+
+void FnnNetwork::backward(const Eigen::Ref<const Eigen::VectorXd>& dj_do,
+                          FnnParams& grad) noexcept {
+  const int n = shape_.inputs;
+  const int t = shape_.terms;
+  // Layers G and F.
+  grad.wf = dj_do.cwiseProduct(f_);
+  gf_ = dj_do.cwiseProduct(params_.wf);
+  grad.we.noalias() = gf_ * p_.transpose();
+  grad.wa.setZero();
+  grad.centre.setZero();
+  grad.sigma.setZero();
+  if (winner_takes_all_) return;  // p does not depend on the antecedents here
+
+  // Layer E (corrected eq. 14): dJ/dd_l = (dJ/dp_l - sum_j dJ/dp_j p_j) / sum(d).
+  dp_.noalias() = params_.we.transpose() * gf_;
+  const double mean_dp = dp_.dot(p_);
+  // Layer D: route each rule's derivative to the memberships that set it.
+  dmu_.setZero();
+  std::array<int, kMaxInputs> idx{};
+  for (int l = 0; l < rules_; ++l) {
+    const double dd = (dp_(l) - mean_dp) / firing_sum_;
+    if (shape_.tnorm == TNorm::kMin) {
+      const int i = argmin_[static_cast<std::size_t>(l)];
+      dmu_(i, idx[static_cast<std::size_t>(i)]) += dd;
+    } else {
+      for (int i = 0; i < n; ++i) {
+        double others = 1.0;
+        for (int k = 0; k < n; ++k) {
+          if (k != i) others *= mu_(k, idx[static_cast<std::size_t>(k)]);
+        }
+        dmu_(i, idx[static_cast<std::size_t>(i)]) += dd * others;
+      }
+    }
+    for (int i = n - 1; i >= 0; --i) {
+      if (++idx[static_cast<std::size_t>(i)] < t) break;
+      idx[static_cast<std::size_t>(i)] = 0;
+    }
+  }
+  // Layers C and B.
+  for (int i = 0; i < n; ++i) {
+    double dj_du = 0.0;
+    for (int j = 0; j < t; ++j) {
+      const double s = params_.sigma(i, j);
+      const double r = u_(i) - params_.centre(i, j);
+      const double g = dmu_(i, j) * mu_(i, j);  // dJ/dI^c, I^c = -(r/s)^2
+      grad.centre(i, j) = g * 2.0 * r / (s * s);
+      grad.sigma(i, j) = g * 2.0 * r * r / (s * s * s);
+      dj_du -= g * 2.0 * r / (s * s);
+    }
+    grad.wa(i) = clamped_[static_cast<std::size_t>(i)] ? 0.0 : dj_du * x_used_(i);
+  }
+}
+
+}  // namespace cncfnn::core

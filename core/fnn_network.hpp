@@ -1,0 +1,114 @@
+#pragma once
+// The seven-layer fuzzy neural network of Zhou, Li and Jin (2002), eqs. (3)-(9):
+//   A  x_i                                  inputs
+//   B  u_i = clamp(wa_i x_i, -U, U)         scaling (clamp: see below)
+//   C  mu_ij = exp(-(u_i - C_ij)^2 / s_ij^2) membership
+//   D  d_l = min_i mu_{i,j_i(l)}  (or product)
+//   E  p_l = d_l / sum(d)                   normalisation
+//   F  f_k = sum_l We_kl p_l                singleton consequents
+//   G  o_k = wf_k f_k                       output gain
+// Rule l enumerates term indices with input 0 most significant: for two
+// inputs l = 7 j_e + j_ec, i.e. rows e, columns ec as in the paper's Table 1.
+//
+// Defined behaviour at the edges (tested in tests/core/fnn_network_test.cpp):
+//   * u outside the universe [-U, U] is clamped to it, so the outer terms act
+//     as shoulders and the output saturates instead of decaying to 0/0;
+//   * a NaN input is treated as 0 (the neutral ZO term) and +-inf saturates
+//     to the universe edge; both raise kForwardFlagBadInput;
+//   * if every firing strength underflows (sum(d) below kMinFiringSum), the
+//     rule of the nearest centres fires alone (winner takes all) and
+//     kForwardFlagNoFiring is raised; its gradient is zero except for We, wf.
+// So forward() never returns NaN or inf while the parameters are finite.
+//
+// Sizes are fixed at construction; forward() and backward() never allocate.
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/fnn_params.hpp"
+#include "core/fnn_shape.hpp"
+
+namespace cncfnn::core {
+
+enum ForwardFlag : std::uint32_t {
+  kForwardFlagNone = 0,
+  kForwardFlagBadInput = 1u << 0,   ///< a NaN/inf input was replaced
+  kForwardFlagSaturated = 1u << 1,  ///< some scaled input was clamped to the universe
+  kForwardFlagNoFiring = 1u << 2,   ///< all firing strengths underflowed: winner takes all
+};
+
+/// Below this sum of firing strengths the normalisation of layer E is not trusted.
+inline constexpr double kMinFiringSum = 1e-280;
+
+class FnnNetwork {
+ public:
+  /// Network with all parameters zero (use fnn_defaults.hpp for the paper's model).
+  explicit FnnNetwork(const FnnShape& shape);
+  /// Throws std::invalid_argument if `params` does not match `shape`.
+  FnnNetwork(const FnnShape& shape, const FnnParams& params);
+
+  [[nodiscard]] const FnnShape& shape() const noexcept { return shape_; }
+  [[nodiscard]] int rules() const noexcept { return rules_; }
+  [[nodiscard]] const FnnParams& params() const noexcept { return params_; }
+  /// Direct access for the learner. Keep sizes unchanged.
+  [[nodiscard]] FnnParams& mutable_params() noexcept { return params_; }
+  /// Copies values (sizes must match; checked, throws std::invalid_argument).
+  void set_params(const FnnParams& params);
+
+  /// Layers A-G for input `x` (n entries). Caches every layer for backward().
+  const Eigen::VectorXd& forward(const Eigen::Ref<const Eigen::VectorXd>& x) noexcept;
+
+  /// Gradient of a cost J with respect to every parameter, given dJ/do (m
+  /// entries) at the last forward() input. Uses the full layer-E derivative
+  /// dJ/dd_l = sum_k dJ/df_k (We_kl - f_k) / sum(d) (NOTES.md item 2) and, for
+  /// the min t-norm, routes dJ/dd_l to the arg-min membership of rule l; on a
+  /// tie the lowest input index wins (NOTES.md item 3).
+  void backward(const Eigen::Ref<const Eigen::VectorXd>& dj_do, FnnParams& grad) noexcept;
+
+  // Cached layers of the last forward() call.
+  [[nodiscard]] const Eigen::VectorXd& output() const noexcept { return out_; }
+  [[nodiscard]] const Eigen::VectorXd& scaled_input() const noexcept { return u_; }
+  [[nodiscard]] const Eigen::MatrixXd& membership() const noexcept { return mu_; }
+  [[nodiscard]] const Eigen::VectorXd& firing() const noexcept { return d_; }
+  [[nodiscard]] const Eigen::VectorXd& normalized_firing() const noexcept { return p_; }
+  [[nodiscard]] const Eigen::VectorXd& pre_gain_output() const noexcept { return f_; }
+  [[nodiscard]] double firing_sum() const noexcept { return firing_sum_; }
+  [[nodiscard]] std::uint32_t forward_flags() const noexcept { return flags_; }
+
+  /// Term index of input `input` in rule `rule` (input 0 most significant).
+  [[nodiscard]] int term_of_rule(int rule, int input) const noexcept;
+
+ private:
+  static constexpr int kMaxInputs = 4;
+
+  void fire_rules() noexcept;
+  void fire_nearest_rule() noexcept;
+
+  FnnShape shape_;
+  int rules_;
+  FnnParams params_;
+  std::array<int, kMaxInputs> stride_{};  // rule-index stride of each input
+
+  // Cached layers and work space, sized at construction.
+  Eigen::VectorXd x_used_;       // inputs after NaN/inf replacement
+  Eigen::VectorXd u_;            // layer B
+  std::array<bool, kMaxInputs> clamped_{};
+  Eigen::MatrixXd mu_;           // layer C, n x T
+  Eigen::VectorXd d_;            // layer D
+  std::vector<std::uint8_t> argmin_;  // min t-norm: input that set d_l
+  Eigen::VectorXd p_;            // layer E
+  Eigen::VectorXd f_;            // layer F
+  Eigen::VectorXd out_;          // layer G
+  double firing_sum_ = 0.0;
+  std::uint32_t flags_ = kForwardFlagNone;
+  bool winner_takes_all_ = false;
+
+  Eigen::VectorXd gf_;           // dJ/df
+  Eigen::VectorXd dp_;           // dJ/dp
+  Eigen::MatrixXd dmu_;          // dJ/dmu
+};
+
+}  // namespace cncfnn::core

@@ -1,0 +1,70 @@
+#include "core/recursive_least_squares.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace cncfnn::core {
+
+RecursiveLeastSquares::RecursiveLeastSquares(int size, double initial_covariance)
+    : q0_(initial_covariance) {
+  if (size < 1) throw std::invalid_argument("RecursiveLeastSquares: size must be at least 1");
+  if (!(initial_covariance > 0.0) || !std::isfinite(initial_covariance)) {
+    throw std::invalid_argument("RecursiveLeastSquares: initial covariance must be finite and > 0");
+  }
+  q_ = Eigen::MatrixXd::Identity(size, size) * q0_;
+  qphi_ = Eigen::VectorXd::Zero(size);
+}
+
+void RecursiveLeastSquares::reset() noexcept {
+  q_.setIdentity();
+  q_ *= q0_;
+}
+
+void RecursiveLeastSquares::set_covariance(const Eigen::MatrixXd& q) {
+  if (q.rows() != q_.rows() || q.cols() != q_.cols()) {
+    throw std::invalid_argument("RecursiveLeastSquares: covariance is " + std::to_string(q.rows()) +
+                                "x" + std::to_string(q.cols()) + ", expected " +
+                                std::to_string(q_.rows()) + "x" + std::to_string(q_.cols()));
+  }
+  if (!q.allFinite()) throw std::invalid_argument("RecursiveLeastSquares: covariance not finite");
+  if (!q.isApprox(q.transpose(), 1e-9)) {
+    throw std::invalid_argument("RecursiveLeastSquares: covariance not symmetric");
+  }
+  q_ = q;
+}
+
+std::uint32_t RecursiveLeastSquares::update(const Eigen::Ref<const Eigen::VectorXd>& phi,
+                                            double error, double forgetting, double max_trace,
+                                            Eigen::Ref<Eigen::VectorXd> delta) noexcept {
+  delta.setZero();
+  if (phi.squaredNorm() == 0.0) return kRlsFlagSkipped;
+  qphi_.noalias() = q_ * phi;
+  const double denom = forgetting + phi.dot(qphi_);
+  if (!(denom > 0.0) || !std::isfinite(denom) || !std::isfinite(error)) {
+    reset();
+    return kRlsFlagReset;
+  }
+  std::uint32_t flags = kRlsFlagNone;
+  delta = qphi_ * (error / denom);
+  // Q - Q phi phi' Q / denom, with Q symmetric so phi' Q = (Q phi)'.
+  q_.noalias() -= (qphi_ / denom) * qphi_.transpose();
+  // Keep Q exactly symmetric against rounding drift.
+  const int n = static_cast<int>(q_.rows());
+  for (int c = 0; c < n; ++c) {
+    for (int r = c + 1; r < n; ++r) {
+      const double avg = 0.5 * (q_(r, c) + q_(c, r));
+      q_(r, c) = avg;
+      q_(c, r) = avg;
+    }
+  }
+  if (forgetting < 1.0) {
+    if (q_.trace() / forgetting <= max_trace) {
+      q_ /= forgetting;
+    } else {
+      flags |= kRlsFlagForgettingSuspended;
+    }
+  }
+  return flags;
+}
+
+}  // namespace cncfnn::core
