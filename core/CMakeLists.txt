@@ -11,6 +11,7 @@ add_library(cncfnn_core STATIC
   combined_learner.cpp
   fnn_model.cpp
   fnn_feed_controller.cpp
+  fnn_model_text.cpp
 )
 target_include_directories(cncfnn_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cncfnn_core PUBLIC Eigen3::Eigen)

@@ -1,1 +1,2 @@
 cncfnn_add_test(test_learning_phase SOURCES learning_phase_test.cpp LIBS cncfnn_core)
+cncfnn_add_test(test_fnn_network SOURCES fnn_network_test.cpp LIBS cncfnn_core)

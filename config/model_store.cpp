@@ -1,0 +1,84 @@
+#include "config/model_store.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "core/fnn_model_text.hpp"
+
+namespace cncfnn::config {
+
+namespace {
+
+[[noreturn]] void fail_errno(const std::filesystem::path& path, const char* what) {
+  throw ModelFileError("model file " + path.string() + ": " + what + ": " + std::strerror(errno));
+}
+
+void write_all(int fd, const std::string& text, const std::filesystem::path& tmp) {
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      const int saved = errno;
+      ::close(fd);
+      ::unlink(tmp.c_str());
+      errno = saved;
+      fail_errno(tmp, "write failed");
+    }
+    done += static_cast<std::size_t>(n);
+  }
+}
+
+}  // namespace
+
+void save_model_atomic(const std::filesystem::path& path, const core::FnnModel& model) {
+  std::string text;
+  try {
+    text = core::model_to_text(model);
+  } catch (const std::exception& e) {
+    throw ModelFileError("model file " + path.string() + ": not saved, the model is invalid: " + e.what());
+  }
+  const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : ".";
+  const std::filesystem::path tmp = path.string() + ".tmp." + std::to_string(::getpid());
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) fail_errno(tmp, "cannot create");
+  write_all(fd, text, tmp);
+  if (::fsync(fd) != 0) {
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    fail_errno(tmp, "fsync failed");
+  }
+  ::close(fd);
+  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int saved = errno;
+    ::unlink(tmp.c_str());
+    errno = saved;
+    fail_errno(path, "rename failed");
+  }
+  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dfd >= 0) {
+    ::fsync(dfd);  // best effort: the rename is already atomic
+    ::close(dfd);
+  }
+}
+
+core::FnnModel load_model(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ModelFileError("model file " + path.string() + ": cannot open: " + std::strerror(errno));
+  std::ostringstream buf;
+  buf << in.rdbuf();
+  if (in.bad()) throw ModelFileError("model file " + path.string() + ": read failed");
+  try {
+    return core::model_from_text(buf.str(), path.string());
+  } catch (const core::ModelFormatError& e) {
+    throw ModelFileError(std::string("model file ") + e.what());
+  }
+}
+
+}  // namespace cncfnn::config

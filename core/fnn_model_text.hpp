@@ -1,0 +1,44 @@
+#pragma once
+// The model file format, as pure text conversion (the file I/O, atomic write
+// included, lives in config/model_store.hpp). Human-readable and versioned:
+//
+//   cncfnn-model 1
+//   shape <inputs> <terms> <outputs> <tnorm> <membership>
+//   wa <n values>
+//   centre <i> <T values>            one line per input
+//   sigma <i> <T values>             one line per input
+//   wf <m values>
+//   we <k> <S values>                one line per output
+//   we_initial <k> <S values>        one line per output
+//   learner <phase> <cost_filtered> <updates>
+//   covariance <k> <row> <S values>  S lines per output (absent: Q_0)
+//   crc32 <8 hex digits>             CRC-32 (IEEE) of every byte before this line
+//
+// Doubles are written with 17 significant digits, so a round trip is exact.
+// Parsing checks everything and reports "SOURCE:LINE: problem".
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+#include "core/fnn_model.hpp"
+
+namespace cncfnn::core {
+
+inline constexpr int kModelFormatVersion = 1;
+
+/// A model text that cannot be read; what() names the source and line.
+class ModelFormatError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+[[nodiscard]] std::string model_to_text(const FnnModel& model);
+/// Throws ModelFormatError. `source` names the file in messages.
+[[nodiscard]] FnnModel model_from_text(std::string_view text, std::string_view source);
+
+/// CRC-32 (IEEE 802.3, reflected, init and xorout 0xFFFFFFFF).
+[[nodiscard]] std::uint32_t crc32(std::string_view bytes) noexcept;
+
+}  // namespace cncfnn::core

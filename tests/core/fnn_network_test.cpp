@@ -1,0 +1,319 @@
+// Forward pass against an independent computation and hand values, analytic
+// gradients against central finite differences, and the defined edge cases.
+#include "core/fnn_network.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "core/fnn_defaults.hpp"
+
+namespace cncfnn::core {
+namespace {
+
+FnnShape shape_of(int n, int t, int m, TNorm tn) {
+  FnnShape s;
+  s.inputs = n;
+  s.terms = t;
+  s.outputs = m;
+  s.tnorm = tn;
+  return s;
+}
+
+/// Random but well-conditioned parameters (ordered centres, moderate widths).
+FnnParams random_params(const FnnShape& s, std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  FnnParams p(s);
+  for (int i = 0; i < s.inputs; ++i) {
+    p.wa(i) = 0.8 + 0.3 * u(rng);
+    for (int j = 0; j < s.terms; ++j) {
+      p.centre(i, j) = term_value(j, s.terms) + 0.3 * u(rng);
+      p.sigma(i, j) = default_sigma(s.terms) * (1.0 + 0.3 * u(rng));
+    }
+  }
+  for (int k = 0; k < s.outputs; ++k) {
+    for (int l = 0; l < s.rules(); ++l) p.we(k, l) = 6.0 * u(rng);
+    p.wf(k) = 0.5 + 0.2 * u(rng);
+  }
+  return p;
+}
+
+/// Straight-from-the-paper evaluation with std::vector, independent of FnnNetwork.
+std::vector<double> reference_forward(const FnnShape& s, const FnnParams& p, const std::vector<double>& x) {
+  std::vector<std::vector<double>> mu(static_cast<std::size_t>(s.inputs));
+  for (int i = 0; i < s.inputs; ++i) {
+    const double u = std::clamp(p.wa(i) * x[static_cast<std::size_t>(i)], -kUniverse, kUniverse);
+    for (int j = 0; j < s.terms; ++j) {
+      mu[static_cast<std::size_t>(i)].push_back(
+          std::exp(-std::pow(u - p.centre(i, j), 2) / std::pow(p.sigma(i, j), 2)));
+    }
+  }
+  std::vector<double> d;
+  for (int l = 0; l < s.rules(); ++l) {
+    double v = s.tnorm == TNorm::kMin ? 1e300 : 1.0;
+    int rest = l;
+    for (int i = s.inputs - 1; i >= 0; --i) {
+      const double m = mu[static_cast<std::size_t>(i)][static_cast<std::size_t>(rest % s.terms)];
+      v = s.tnorm == TNorm::kMin ? std::min(v, m) : v * m;
+      rest /= s.terms;
+    }
+    d.push_back(v);
+  }
+  double sum = 0;
+  for (double v : d) sum += v;
+  std::vector<double> out;
+  for (int k = 0; k < s.outputs; ++k) {
+    double f = 0;
+    for (int l = 0; l < s.rules(); ++l) f += p.we(k, l) * d[static_cast<std::size_t>(l)] / sum;
+    out.push_back(p.wf(k) * f);
+  }
+  return out;
+}
+
+TEST(FnnNetwork, ForwardMatchesHandComputationOnATinyNetwork) {
+  // One input, two terms at -6 and 6 with sigma 6, consequents -6 and +6, wf 0.5.
+  FnnShape s = shape_of(1, 2, 1, TNorm::kMin);
+  FnnParams p(s);
+  p.wa << 1.0;
+  p.centre << -6.0, 6.0;
+  p.sigma << 6.0, 6.0;
+  p.we << -6.0, 6.0;
+  p.wf << 0.5;
+  FnnNetwork net(s, p);
+  Eigen::VectorXd x(1);
+  x << 3.0;
+  // mu1 = exp(-81/36) = 0.105399..., mu2 = exp(-9/36) = 0.778800...
+  const double mu1 = 0.10539922456186433, mu2 = 0.77880078307140488;
+  const double expected = 0.5 * (-6 * mu1 + 6 * mu2) / (mu1 + mu2);
+  EXPECT_NEAR(net.forward(x)(0), expected, 1e-15);
+  EXPECT_NEAR(expected, 2.2847824678672946, 1e-12);  // 3 (mu2 - mu1) / (mu1 + mu2)
+}
+
+TEST(FnnNetwork, ForwardMatchesIndependentImplementation) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> ux(-8.0, 8.0);
+  for (auto tn : {TNorm::kMin, TNorm::kProduct}) {
+    for (int n : {1, 2, 3}) {
+      FnnShape s = shape_of(n, n == 3 ? 5 : 7, 2, tn);
+      FnnParams p = random_params(s, rng);
+      FnnNetwork net(s, p);
+      for (int trial = 0; trial < 50; ++trial) {
+        std::vector<double> x;
+        Eigen::VectorXd xe(n);
+        for (int i = 0; i < n; ++i) {
+          x.push_back(ux(rng));
+          xe(i) = x.back();
+        }
+        const auto ref = reference_forward(s, p, x);
+        const auto& out = net.forward(xe);
+        for (int k = 0; k < 2; ++k) EXPECT_NEAR(out(k), ref[static_cast<std::size_t>(k)], 1e-12);
+      }
+    }
+  }
+}
+
+TEST(FnnNetwork, DefaultModelIsZeroAtZeroAndFollowsTable1Signs) {
+  FnnShape s;
+  const std::vector<double> wa{1.0, 1.0}, wf{1.0};
+  FnnNetwork net(s, default_params(s, wa, wf));
+  Eigen::Vector2d x(0.0, 0.0);
+  // Not exactly 0: Table 1 is not quite antisymmetric ((NS, PB) = NM but (PS, NB) = PS),
+  // and those far rules fire at about exp(-16 ln 2 * 4).
+  EXPECT_NEAR(net.forward(x)(0), 0.0, 1e-9);
+  // Force far above the reference (e = PB) with ec = ZO: the table says NB, a feed decrease.
+  x << 6.0, 0.0;
+  EXPECT_LT(net.forward(x)(0), -5.0);
+  x << -6.0, 0.0;
+  EXPECT_GT(net.forward(x)(0), 5.0);
+  // At every grid point the rule of that cell dominates: nearest label equals Table 1.
+  for (int je = 0; je < 7; ++je) {
+    for (int jc = 0; jc < 7; ++jc) {
+      x << term_value(je, 7), term_value(jc, 7);
+      const int label = nearest_term(net.forward(x)(0), 7);
+      EXPECT_EQ(label, kZhouTable1[static_cast<std::size_t>(je)][static_cast<std::size_t>(jc)])
+          << "e=" << je << " ec=" << jc;
+    }
+  }
+}
+
+TEST(FnnNetwork, InputsOutsideTheUniverseSaturateAtTheEdge) {
+  FnnShape s;
+  FnnNetwork net(s, default_params(s, std::vector<double>{1.0, 1.0}, std::vector<double>{1.0}));
+  Eigen::Vector2d edge(6.0, -6.0), far(1e9, -1e9);
+  const double at_edge = net.forward(edge)(0);
+  const double beyond = net.forward(far)(0);
+  EXPECT_DOUBLE_EQ(beyond, at_edge);
+  EXPECT_TRUE(net.forward_flags() & kForwardFlagSaturated);
+}
+
+TEST(FnnNetwork, NanInputIsTreatedAsZeroAndInfinitySaturates) {
+  FnnShape s;
+  FnnNetwork net(s, default_params(s, std::vector<double>{1.0, 1.0}, std::vector<double>{1.0}));
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  Eigen::Vector2d x(nan, 2.0), zero_e(0.0, 2.0);
+  const double with_nan = net.forward(x)(0);
+  EXPECT_TRUE(std::isfinite(with_nan));
+  EXPECT_TRUE(net.forward_flags() & kForwardFlagBadInput);
+  EXPECT_DOUBLE_EQ(with_nan, net.forward(zero_e)(0));
+  Eigen::Vector2d xi(inf, 0.0), xe(6.0, 0.0);
+  const double with_inf = net.forward(xi)(0);
+  EXPECT_TRUE(net.forward_flags() & kForwardFlagBadInput);
+  EXPECT_DOUBLE_EQ(with_inf, net.forward(xe)(0));
+  Eigen::Vector2d both(-inf, nan);
+  EXPECT_TRUE(std::isfinite(net.forward(both)(0)));
+  // Gradients stay finite too.
+  FnnParams g(s);
+  Eigen::VectorXd seed = Eigen::VectorXd::Ones(1);
+  net.forward(both);
+  net.backward(seed, g);
+  EXPECT_TRUE(g.all_finite());
+}
+
+TEST(FnnNetwork, AllZeroFiringFallsBackToTheNearestRule) {
+  FnnShape s;
+  FnnParams p = default_params(s, std::vector<double>{1.0, 1.0}, std::vector<double>{1.0});
+  p.sigma.setConstant(1e-3);  // memberships so narrow that between centres nothing fires
+  FnnNetwork net(s, p);
+  Eigen::Vector2d x(2.9, -1.2);  // nearest centres: 2 (PS) and -2 (NS)
+  const double out = net.forward(x)(0);
+  EXPECT_TRUE(net.forward_flags() & kForwardFlagNoFiring);
+  const int rule = 4 * 7 + 2;
+  EXPECT_DOUBLE_EQ(out, p.we(0, rule));
+  FnnParams g(s);
+  Eigen::VectorXd seed = Eigen::VectorXd::Ones(1);
+  net.backward(seed, g);
+  EXPECT_TRUE(g.all_finite());
+  EXPECT_EQ(g.centre.cwiseAbs().sum(), 0.0);
+}
+
+/// Central finite difference of output k with respect to one parameter entry.
+double numeric_derivative(FnnNetwork& net, const Eigen::VectorXd& x, int k, double& param, double h) {
+  const double saved = param;
+  param = saved + h;
+  const double up = net.forward(x)(k);
+  param = saved - h;
+  const double down = net.forward(x)(k);
+  param = saved;
+  return (up - down) / (2 * h);
+}
+
+/// Checks every analytic dJ/dw against central differences for J = c' o.
+void check_gradients(TNorm tn, int n, int m, unsigned seed) {
+  std::mt19937 rng(seed);
+  FnnShape s = shape_of(n, n == 3 ? 5 : 7, m, tn);
+  FnnNetwork net(s, random_params(s, rng));
+  std::uniform_real_distribution<double> ux(-4.5, 4.5);
+  Eigen::VectorXd c = Eigen::VectorXd::Random(m);
+  int checked = 0;
+  for (int trial = 0; trial < 8; ++trial) {
+    Eigen::VectorXd x(n);
+    for (int i = 0; i < n; ++i) x(i) = ux(rng);
+    net.forward(x);
+    FnnParams g(s);
+    net.backward(c, g);
+    auto cost = [&](double& param, double h) {
+      double sum = 0;
+      for (int k = 0; k < m; ++k) sum += c(k) * numeric_derivative(net, x, k, param, h);
+      return sum;
+    };
+    FnnParams& p = net.mutable_params();
+    const double h = 1e-6;
+    auto expect = [&](double analytic, double numeric, const char* what) {
+      EXPECT_NEAR(analytic, numeric, 1e-6 * (1.0 + std::abs(numeric))) << what << " trial " << trial;
+      ++checked;
+    };
+    for (int i = 0; i < n; ++i) {
+      expect(g.wa(i), cost(p.wa(i), h), "wa");
+      for (int j = 0; j < s.terms; ++j) {
+        expect(g.centre(i, j), cost(p.centre(i, j), h), "centre");
+        expect(g.sigma(i, j), cost(p.sigma(i, j), h), "sigma");
+      }
+    }
+    for (int k = 0; k < m; ++k) {
+      expect(g.wf(k), cost(p.wf(k), h), "wf");
+      for (int l = 0; l < s.rules(); ++l) expect(g.we(k, l), cost(p.we(k, l), h), "we");
+    }
+    net.forward(x);
+  }
+  EXPECT_GT(checked, 100);
+}
+
+TEST(FnnNetworkGradient, MinTNormMatchesFiniteDifferencesSingleOutput) { check_gradients(TNorm::kMin, 2, 1, 1); }
+TEST(FnnNetworkGradient, MinTNormMatchesFiniteDifferencesThreeInputsTwoOutputs) {
+  check_gradients(TNorm::kMin, 3, 2, 2);
+}
+TEST(FnnNetworkGradient, ProductTNormMatchesFiniteDifferences) { check_gradients(TNorm::kProduct, 2, 1, 3); }
+TEST(FnnNetworkGradient, ProductTNormMatchesFiniteDifferencesThreeInputsTwoOutputs) {
+  check_gradients(TNorm::kProduct, 3, 2, 4);
+}
+
+TEST(FnnNetworkGradient, PapersEquation14WithoutCrossTermsDisagreesWithFiniteDifferences) {
+  // Eq. (14) keeps only delta_e * sum_{i!=j} d_i / sum(d)^2. For one output that is
+  // delta_f We_j (sum(d) - d_j) / sum(d)^2, missing -delta_f (f - We_j p_j) / sum(d).
+  std::mt19937 rng(11);
+  FnnShape s = shape_of(2, 7, 1, TNorm::kProduct);
+  FnnNetwork net(s, random_params(s, rng));
+  Eigen::Vector2d x(1.3, -0.7);
+  net.forward(x);
+  const auto& d = net.firing();
+  const double sum = net.firing_sum();
+  const double f = net.pre_gain_output()(0);
+  const double wf = net.params().wf(0);
+  double max_gap = 0;
+  for (int l = 0; l < s.rules(); ++l) {
+    const double we = net.params().we(0, l);
+    const double paper = wf * we * (sum - d(l)) / (sum * sum);
+    const double correct = wf * (we - f) / sum;
+    max_gap = std::max(max_gap, std::abs(paper - correct));
+  }
+  EXPECT_GT(max_gap, 1e-3);  // the dropped term matters
+}
+
+TEST(FnnNetworkGradient, MinTieGoesToTheLowestInputIndex) {
+  FnnShape s = shape_of(2, 7, 1, TNorm::kMin);
+  FnnParams p = default_params(s, std::vector<double>{1.0, 1.0}, std::vector<double>{1.0});
+  for (int a = 0; a < 7; ++a) {  // consequents symmetric under swapping the inputs
+    for (int b = 0; b <= a; ++b) {
+      p.we(0, 7 * a + b) = std::sin(1.0 + a + 3.0 * b);
+      p.we(0, 7 * b + a) = p.we(0, 7 * a + b);
+    }
+  }
+  FnnNetwork net(s, p);
+  Eigen::Vector2d x(0.7, 0.7);  // identical memberships on both inputs: diagonal rules tie
+  net.forward(x);
+  FnnParams g(s);
+  Eigen::VectorXd seed = Eigen::VectorXd::Ones(1);
+  net.backward(seed, g);
+  // Inputs and consequents are symmetric, so the off-diagonal rules contribute
+  // equally to both rows and only the tie rule breaks the symmetry: the diagonal
+  // rules (same term on both inputs) route to input 0 alone.
+  FnnParams expected_diff(s);
+  const auto& mu = net.membership();
+  const double sum = net.firing_sum();
+  const double f = net.pre_gain_output()(0);
+  for (int j = 0; j < 7; ++j) {
+    const double dd = (net.params().we(0, 8 * j) - f) / sum;  // rule (j, j), wf = 1
+    const double r = 0.7 - net.params().centre(0, j);
+    const double s2 = net.params().sigma(0, j) * net.params().sigma(0, j);
+    expected_diff.centre(0, j) = dd * mu(0, j) * 2 * r / s2;
+  }
+  for (int j = 0; j < 7; ++j) {
+    EXPECT_NEAR(g.centre(0, j) - g.centre(1, j), expected_diff.centre(0, j), 1e-12) << j;
+  }
+  EXPECT_GT(expected_diff.centre.cwiseAbs().sum(), 1e-3);
+}
+
+TEST(FnnNetwork, RejectsParametersOfTheWrongSize) {
+  FnnShape s;
+  FnnShape other = shape_of(3, 7, 1, TNorm::kMin);
+  EXPECT_THROW(FnnNetwork(s, FnnParams(other)), std::invalid_argument);
+  FnnShape bad = shape_of(5, 9, 1, TNorm::kMin);
+  EXPECT_THROW(FnnNetwork{bad}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace cncfnn::core
