@@ -38,6 +38,14 @@ FnnFeedControllerConfig validated(const FnnFeedControllerConfig& c) {
 
 }  // namespace
 
+CombinedLearningConfig default_feed_learning_config() {
+  CombinedLearningConfig c;
+  c.weight_wa = 0.0;
+  c.weight_wf = 0.0;
+  c.step_fraction = 0.01;
+  return c;
+}
+
 std::vector<std::string> FnnFeedControllerConfig::problems() const {
   std::vector<std::string> p;
   positive(p, "period_s", period_s, 10.0);
@@ -46,6 +54,15 @@ std::vector<std::string> FnnFeedControllerConfig::problems() const {
   positive(p, "output_gain_pct", output_gain_pct, 100.0);
   positive(p, "feedback_error_gain_pct_per_n", feedback_error_gain_pct_per_n, 100.0);
   positive(p, "override_max_pct", override_max_pct, 254.0);
+  if (!(reference_time_constant_s >= 0.0) || !(reference_time_constant_s <= 10.0)) {
+    std::ostringstream s;
+    s << "reference_time_constant_s = " << reference_time_constant_s << ": must be in [0, 10]";
+    p.push_back(s.str());
+  }
+  if (learning_delay_steps < 0 || learning_delay_steps > kMaxLearningDelay) {
+    p.push_back("learning_delay_steps = " + std::to_string(learning_delay_steps) + ": must be in [0, " +
+                std::to_string(kMaxLearningDelay) + "]");
+  }
   for (const auto& s : learning_config.problems()) p.push_back("learning." + s);
   return p;
 }
@@ -71,6 +88,7 @@ void FnnFeedController::reset(double /*override_pct*/) noexcept {
   // The override is integrated from the CNC's applied value, so only the
   // derivative input needs a fresh start.
   have_last_force_ = false;
+  history_count_ = 0;
 }
 
 FeedControlOutput FnnFeedController::step(const FeedControlInput& in) noexcept {
@@ -90,20 +108,29 @@ FeedControlOutput FnnFeedController::step(const FeedControlInput& in) noexcept {
   have_last_force_ = true;
   x_(0) = e;
   x_(1) = ec;
+  // Remember this input for delayed credit assignment.
+  history_head_ = (history_head_ + 1) % (kMaxLearningDelay + 1);
+  history_[static_cast<std::size_t>(history_head_)] = x_;
+  history_count_ = std::min(history_count_ + 1, kMaxLearningDelay + 1);
+
+  const double r = e + config_.reference_time_constant_s * ec;
+  const double learn_signal = -config_.feedback_error_gain_pct_per_n * r;
+  out.cost = 0.5 * learn_signal * learn_signal;
+  out.phase = LearningPhase::kFrozen;
+  const int delay = config_.learning_delay_steps;
+  if (config_.learning && in.learning_allowed && history_count_ > delay) {
+    const int idx = (history_head_ - delay + kMaxLearningDelay + 1) % (kMaxLearningDelay + 1);
+    network_.forward(history_[static_cast<std::size_t>(idx)]);
+    out_err_(0) = learn_signal;
+    const LearnResult lr = learner_.learn(network_, out_err_);
+    out.phase = lr.phase;
+    out.flags |= lr.flags;
+  } else if (config_.learning && in.learning_allowed) {
+    out.phase = learner_.state().phase;
+  }
   const double delta = network_.forward(x_)(0);
   if ((network_.forward_flags() & kForwardFlagBadInput) != 0) out.flags |= kControllerFlagBadInput;
   out.override_pct = std::clamp(in.applied_override_pct + delta, 0.0, config_.override_max_pct);
-
-  const double learn_signal = -config_.feedback_error_gain_pct_per_n * e;
-  out.cost = 0.5 * learn_signal * learn_signal;
-  if (config_.learning && in.learning_allowed) {
-    out_err_(0) = learn_signal;
-    const LearnResult r = learner_.learn(network_, out_err_);
-    out.phase = r.phase;
-    out.flags |= r.flags;
-  } else {
-    out.phase = LearningPhase::kFrozen;
-  }
   return out;
 }
 
@@ -155,6 +182,7 @@ void FnnFeedController::restore_checkpoint() noexcept {
   p.wf = good_params_.wf;
   learner_.reset();
   have_last_force_ = false;
+  history_count_ = 0;
 }
 
 }  // namespace cncfnn::core

@@ -6,14 +6,27 @@
 //            integrates it: V_com = V_k + dV_k (eq. 57), from the override the
 //            CNC actually applied (bumpless, no wind-up past the supervisor).
 //   learning feedback-error learning: the output should have been lower by
-//            K_e e, so the learner's output error is -K_e e and E = (K_e e)^2/2
+//            K_e r, so the learner's output error is -K_e r and E = (K_e r)^2/2
 //            (NOTES.md item 7: eps_ebp = 0.01 is about 9.4 N of error).
+//            Two deviations from the paper make this stable in a loop with dead
+//            time (docs/zhou-fnn.md explains them and tests/core shows the
+//            failure without them):
+//            * r = e + T_ref ec is the error against a first-order reference
+//              response, not e alone: a force already returning to the
+//              reference at the wanted rate is not "corrected" again, which
+//              otherwise winds the rule table up into a limit cycle;
+//            * the correction is credited to the input of learning_delay_steps
+//              ago, the step whose action the force now shows (credit
+//              assignment as in Procyk-Mamdani's self-organising controller).
+//            The gains wa, wf are not learned online by default (weights 0):
+//            in this loop their gradient only ever asks for more loop gain.
 // With learning off the same class is the fixed Table-1 "fuzzy" controller.
 //
 // The output gain wf is per controller step. The step period is this
 // controller's own configured period (period_s), stated next to the gain, not
 // the daemon's thread period.
 
+#include <array>
 #include <string_view>
 
 #include <Eigen/Core>
@@ -26,6 +39,10 @@
 
 namespace cncfnn::core {
 
+/// The learning settings used in the feed loop by default: the paper's
+/// thresholds, gains not learned online, a gentle normalised step.
+[[nodiscard]] CombinedLearningConfig default_feed_learning_config();
+
 struct FnnFeedControllerConfig {
   bool learning = true;                     ///< false: the fixed Table-1 fuzzy controller
   TNorm tnorm = TNorm::kMin;
@@ -34,14 +51,18 @@ struct FnnFeedControllerConfig {
   double error_rate_range_n_per_s = 20000.0;  ///< |ec| at the universe edge
   double output_gain_pct = 0.5;             ///< wf: override change per universe unit per step
   double feedback_error_gain_pct_per_n = 0.015;  ///< K_e
+  double reference_time_constant_s = 0.05;  ///< T_ref of the reference response
+  int learning_delay_steps = 4;             ///< credit delay (about the dead time), 0..kMaxLearningDelay
   double override_max_pct = 254.0;          ///< request ceiling (the supervisor clamps again)
-  CombinedLearningConfig learning_config;
+  CombinedLearningConfig learning_config = default_feed_learning_config();
 
   /// Every problem as "field = value: must be ..."; empty when valid.
   [[nodiscard]] std::vector<std::string> problems() const;
   /// The default model these gains describe (2 inputs, 7 terms, 1 output).
   [[nodiscard]] FnnModel default_model() const;
 };
+
+inline constexpr int kMaxLearningDelay = 32;
 
 class FnnFeedController final : public FeedController {
  public:
@@ -74,6 +95,9 @@ class FnnFeedController final : public FeedController {
   Eigen::MatrixXd we_initial_;
   FnnParams good_params_;
   Eigen::Vector2d x_{0.0, 0.0};
+  std::array<Eigen::Vector2d, kMaxLearningDelay + 1> history_{};  // past inputs, ring buffer
+  int history_head_ = 0;
+  int history_count_ = 0;
   Eigen::Matrix<double, 1, 1> out_err_{0.0};
   double last_force_n_ = 0.0;
   bool have_last_force_ = false;

@@ -1,2 +1,6 @@
 cncfnn_add_test(test_learning_phase SOURCES learning_phase_test.cpp LIBS cncfnn_core)
 cncfnn_add_test(test_fnn_network SOURCES fnn_network_test.cpp LIBS cncfnn_core)
+cncfnn_add_test(test_recursive_least_squares SOURCES recursive_least_squares_test.cpp LIBS cncfnn_core)
+cncfnn_add_test(test_combined_learner SOURCES combined_learner_test.cpp LIBS cncfnn_core)
+cncfnn_add_test(test_no_allocation SOURCES no_allocation_test.cpp ${PROJECT_SOURCE_DIR}/tests/support/allocation_counter.cpp LIBS cncfnn_core)
+cncfnn_add_test(test_fnn_feed_controller SOURCES fnn_feed_controller_test.cpp LIBS cncfnn_core)

@@ -1,0 +1,144 @@
+// The feed controller's sign convention and closed-loop behaviour on a simple
+// lagged plant (the realistic milling loop is tested in tests/sim/).
+#include "core/fnn_feed_controller.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <deque>
+#include <limits>
+
+namespace cncfnn::core {
+namespace {
+
+/// Force = gain x override x depth, through a dead time and a first-order lag,
+/// sampled every 8 ms: the shape of the milling loop without its ripple.
+struct LaggedPlant {
+  double gain_n_per_pct = 7.5;
+  double depth = 1.0;
+  double force_n = 0.0;
+  std::deque<double> pipe = std::deque<double>(3, 100.0);  // 24 ms dead time
+  double step(double override_pct) {
+    pipe.push_back(override_pct);
+    const double delayed = pipe.front();
+    pipe.pop_front();
+    force_n += 0.08 * (gain_n_per_pct * delayed * depth - force_n);  // tau ~ 100 ms
+    return force_n;
+  }
+};
+
+struct LoopResult {
+  double final_force_n;
+  double peak_after_step_n;
+  double final_override_pct;
+};
+
+LoopResult run_loop(FnnFeedController& ctl, double sign) {
+  LaggedPlant plant;
+  double ov = 100.0, peak = 0.0;
+  for (int k = 0; k < 3000; ++k) {
+    plant.depth = k < 1500 ? 1.0 : 1.6;  // axial depth step
+    const double f = plant.step(ov);
+    if (k >= 1500) peak = std::max(peak, f);
+    // sign = -1 feeds the controller e = F_r - F_m (eq. 56 as printed).
+    const double seen = sign > 0 ? f : 2 * 750.0 - f;
+    FeedControlInput in{seen, 750.0, ov, 0.008, true};
+    ov = std::clamp(ctl.step(in).override_pct, 0.0, 200.0);
+  }
+  return {plant.force_n, peak, ov};
+}
+
+TEST(FnnFeedController, ForceAboveTheReferenceLowersTheOverride) {
+  FnnFeedController ctl(FnnFeedControllerConfig{});
+  FeedControlInput in{900.0, 750.0, 100.0, 0.008, false};
+  EXPECT_LT(ctl.step(in).override_pct, 100.0);
+  ctl.reset(100.0);
+  in.force_n = 600.0;
+  EXPECT_GT(ctl.step(in).override_pct, 100.0);
+}
+
+TEST(FnnFeedController, ClosedLoopHoldsTheReferenceThroughADepthStep) {
+  for (bool learning : {false, true}) {
+    FnnFeedControllerConfig c;
+    c.learning = learning;
+    FnnFeedController ctl(c);
+    const LoopResult r = run_loop(ctl, +1.0);
+    EXPECT_NEAR(r.final_force_n, 750.0, 0.05 * 750.0) << ctl.name();
+    EXPECT_NEAR(r.final_override_pct, 100.0 / 1.6, 5.0) << ctl.name();
+    EXPECT_LT(r.peak_after_step_n, 1.6 * 750.0) << ctl.name();
+  }
+}
+
+TEST(FnnFeedController, PapersEquation56SignWithTable1IsPositiveFeedback) {
+  FnnFeedControllerConfig c;
+  c.learning = false;
+  FnnFeedController ctl(c);
+  const LoopResult r = run_loop(ctl, -1.0);
+  // The override runs to a limit and the force leaves the reference.
+  EXPECT_TRUE(r.final_override_pct <= 0.5 || r.final_override_pct >= 199.5) << r.final_override_pct;
+  EXPECT_GT(std::abs(r.final_force_n - 750.0), 300.0);
+}
+
+TEST(FnnFeedController, NonFiniteForceHoldsTheAppliedOverride) {
+  FnnFeedController ctl(FnnFeedControllerConfig{});
+  FeedControlInput in{std::numeric_limits<double>::quiet_NaN(), 750.0, 83.0, 0.008, true};
+  const FeedControlOutput out = ctl.step(in);
+  EXPECT_DOUBLE_EQ(out.override_pct, 83.0);
+  EXPECT_TRUE(out.flags & kControllerFlagBadInput);
+  EXPECT_EQ(out.phase, LearningPhase::kFrozen);
+}
+
+TEST(FnnFeedController, LearningFrozenWhenNotAllowed) {
+  FnnFeedController ctl(FnnFeedControllerConfig{});
+  const FnnParams before = ctl.network().params();
+  FeedControlInput in{900.0, 750.0, 100.0, 0.008, false};
+  for (int k = 0; k < 100; ++k) EXPECT_EQ(ctl.step(in).phase, LearningPhase::kFrozen);
+  EXPECT_EQ(ctl.network().params().centre, before.centre);
+  EXPECT_EQ(ctl.network().params().we, before.we);
+}
+
+TEST(FnnFeedController, RestoreCheckpointReturnsToTheLastGoodModel) {
+  FnnFeedController ctl(FnnFeedControllerConfig{});
+  ctl.checkpoint();
+  const FnnParams good = ctl.network().params();
+  for (int k = 0; k < 200; ++k) {
+    FeedControlInput in{750.0 + 200.0 * std::sin(0.1 * k), 750.0, 100.0, 0.008, true};
+    (void)ctl.step(in);
+  }
+  EXPECT_NE(ctl.network().params().centre, good.centre);
+  ctl.restore_checkpoint();
+  EXPECT_EQ(ctl.network().params().centre, good.centre);
+  EXPECT_EQ(ctl.network().params().we, good.we);
+  EXPECT_EQ(ctl.learner().state().phase, LearningPhase::kEbp);
+}
+
+TEST(FnnFeedController, WarmStartLoadsALearnedModel) {
+  FnnFeedController a(FnnFeedControllerConfig{});
+  LaggedPlant plant;
+  double ov = 100;
+  for (int k = 0; k < 500; ++k) {
+    FeedControlInput in{plant.step(ov), 750.0, ov, 0.008, true};
+    ov = a.step(in).override_pct;
+  }
+  FnnFeedController b(FnnFeedControllerConfig{});
+  b.load_model(a.model());
+  EXPECT_EQ(b.network().params().we, a.network().params().we);
+  EXPECT_EQ(b.learner().state().phase, a.learner().state().phase);
+  FnnModel wrong = a.model();
+  wrong.shape.inputs = 3;
+  EXPECT_THROW(b.load_model(wrong), std::invalid_argument);
+}
+
+TEST(FnnFeedControllerConfig, ProblemsNameTheField) {
+  FnnFeedControllerConfig c;
+  c.error_range_n = -1;
+  c.learning_config.eps_sn = 1.0;
+  const auto p = c.problems();
+  ASSERT_EQ(p.size(), 2u);
+  EXPECT_EQ(p[0], "error_range_n = -1: must be in (0, 1e+06]");
+  EXPECT_EQ(p[1], "learning.eps_sn = 1: must be in (0, 0.01)");
+  EXPECT_THROW(FnnFeedController{c}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace cncfnn::core

@@ -1,0 +1,72 @@
+// After construction, forward passes and every kind of learning step allocate
+// nothing (counted over 10^5 steps with replaced operator new and malloc).
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "core/combined_learner.hpp"
+#include "core/fnn_defaults.hpp"
+#include "core/fnn_feed_controller.hpp"
+#include "tests/support/allocation_counter.hpp"
+
+namespace cncfnn::core {
+namespace {
+
+TEST(NoAllocation, CounterSeesAnAllocation) {
+  test::arm_allocation_counter();
+  auto* v = new std::vector<double>(100);
+  const auto n = test::disarm_allocation_counter();
+  delete v;
+  EXPECT_GE(n, 1u);  // the counter works, so zero below means zero
+  test::arm_allocation_counter();
+  Eigen::VectorXd x(50);
+  EXPECT_GE(test::disarm_allocation_counter(), 1u);  // Eigen's malloc is seen too
+}
+
+TEST(NoAllocation, ForwardEbpAndSnStepsAllocateNothingOver100kSteps) {
+  for (auto tn : {TNorm::kMin, TNorm::kProduct}) {
+    for (int n : {2, 3}) {
+      FnnShape s;
+      s.inputs = n;
+      s.tnorm = tn;
+      FnnNetwork net(s, default_params(s, std::vector<double>(static_cast<std::size_t>(n), 1.0),
+                                       std::vector<double>{1.0}));
+      CombinedLearner learner(net, CombinedLearningConfig{});
+      Eigen::VectorXd x(n), e(1);
+      std::mt19937 rng(1);
+      std::uniform_real_distribution<double> u(-7.0, 7.0);
+      const int steps = n == 2 ? 100000 : 20000;
+      test::arm_allocation_counter();
+      for (int k = 0; k < steps; ++k) {
+        for (int i = 0; i < n; ++i) x(i) = u(rng);
+        const double o = net.forward(x)(0);
+        e(0) = std::sin(x(0)) - o;
+        if (k % 3 == 0) {
+          learner.ebp_step(net, e);
+        } else if (k % 3 == 1) {
+          learner.sn_step(net, e);
+        } else {
+          learner.learn(net, e);
+        }
+      }
+      EXPECT_EQ(test::disarm_allocation_counter(), 0u) << "inputs " << n;
+    }
+  }
+}
+
+TEST(NoAllocation, FeedControllerStepCheckpointAndRestoreAllocateNothing) {
+  FnnFeedController ctl(FnnFeedControllerConfig{});
+  double force = 0, ov = 100;
+  test::arm_allocation_counter();
+  for (int k = 0; k < 100000; ++k) {
+    force += 0.3 * (7.5 * ov * (k % 5000 < 2500 ? 1.0 : 1.4) - force);
+    FeedControlInput in{force, 750.0, ov, 0.008, true};
+    ov = ctl.step(in).override_pct;
+    if (k % 1000 == 0) ctl.checkpoint();
+    if (k % 25000 == 0) ctl.restore_checkpoint();
+  }
+  EXPECT_EQ(test::disarm_allocation_counter(), 0u);
+}
+
+}  // namespace
+}  // namespace cncfnn::core
