@@ -100,7 +100,11 @@ class Parser {
 
   template <typename Row>
   void read_row(Row&& row, std::size_t first) const {
-    expect_count(first + static_cast<std::size_t>(row.size()));
+    const auto want = static_cast<std::size_t>(row.size());
+    if (words_.size() != first + want) {
+      fail(cat("'", words_[0], "' has ", std::to_string(words_.size() - first), " values, expected ",
+               std::to_string(want)));
+    }
     for (Eigen::Index c = 0; c < row.size(); ++c) row(c) = number(first + static_cast<std::size_t>(c));
   }
 

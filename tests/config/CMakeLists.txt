@@ -1,1 +1,1 @@
-# tests for config/
+cncfnn_add_test(test_model_store SOURCES model_store_test.cpp LIBS cncfnn_model_store)

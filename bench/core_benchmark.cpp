@@ -1,0 +1,212 @@
+// Speed of the Zhou FNN and its combined learning, side by side with
+// fuzzylite 6 evaluating the same 49-rule system (TSK, constant outputs,
+// Minimum conjunction, WeightedAverage). Prints the ratios the goals name.
+// fuzzylite is GPLv3: it is linked into this benchmark only.
+#include <benchmark/benchmark.h>
+#include <fl/Headers.h>
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <random>
+#include <string>
+
+#include "core/combined_learner.hpp"
+#include "core/fnn_defaults.hpp"
+#include "core/fnn_network.hpp"
+
+namespace {
+
+using namespace cncfnn::core;
+
+FnnShape shape_for(int inputs) {
+  FnnShape s;
+  s.inputs = inputs;
+  return s;
+}
+
+FnnNetwork make_network(int inputs) {
+  const FnnShape s = shape_for(inputs);
+  return FnnNetwork(s, default_params(s, std::vector<double>(static_cast<std::size_t>(inputs), 1.0),
+                                      std::vector<double>{1.0}));
+}
+
+/// Inputs cycling through the universe so that branches and caches see variety.
+struct InputStream {
+  std::vector<Eigen::VectorXd> xs;
+  std::size_t i = 0;
+  explicit InputStream(int n) {
+    std::mt19937 rng(1);
+    std::uniform_real_distribution<double> u(-6.5, 6.5);
+    for (int k = 0; k < 1024; ++k) {
+      Eigen::VectorXd x(n);
+      for (int j = 0; j < n; ++j) x(j) = u(rng);
+      xs.push_back(x);
+    }
+  }
+  const Eigen::VectorXd& next() { return xs[i++ & 1023]; }
+};
+
+void BM_Forward(benchmark::State& state) {
+  FnnNetwork net = make_network(static_cast<int>(state.range(0)));
+  InputStream in(static_cast<int>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(net.forward(in.next())(0));
+  state.counters["rules"] = net.rules();
+}
+BENCHMARK(BM_Forward)->Arg(2)->Arg(3);
+
+void BM_EbpStep(benchmark::State& state) {
+  FnnNetwork net = make_network(static_cast<int>(state.range(0)));
+  CombinedLearner learner(net, CombinedLearningConfig{});
+  InputStream in(static_cast<int>(state.range(0)));
+  Eigen::VectorXd e(1);
+  for (auto _ : state) {
+    const auto& x = in.next();
+    e(0) = std::sin(x(0)) - net.forward(x)(0);
+    benchmark::DoNotOptimize(learner.ebp_step(net, e).bound);
+  }
+}
+BENCHMARK(BM_EbpStep)->Arg(2)->Arg(3);
+
+void BM_RlsStep(benchmark::State& state) {
+  FnnNetwork net = make_network(static_cast<int>(state.range(0)));
+  CombinedLearner learner(net, CombinedLearningConfig{});
+  InputStream in(static_cast<int>(state.range(0)));
+  Eigen::VectorXd e(1);
+  for (auto _ : state) {
+    const auto& x = in.next();
+    e(0) = std::sin(x(0)) - net.forward(x)(0);
+    benchmark::DoNotOptimize(learner.sn_step(net, e).updated);
+  }
+}
+BENCHMARK(BM_RlsStep)->Arg(2)->Arg(3);
+
+/// Worst case of one CL step: forward, then both an EBP and an RLS update.
+void BM_FullClStep(benchmark::State& state) {
+  FnnNetwork net = make_network(static_cast<int>(state.range(0)));
+  CombinedLearner learner(net, CombinedLearningConfig{});
+  InputStream in(static_cast<int>(state.range(0)));
+  Eigen::VectorXd e(1);
+  for (auto _ : state) {
+    const auto& x = in.next();
+    e(0) = std::sin(x(0)) - net.forward(x)(0);
+    learner.ebp_step(net, e);
+    benchmark::DoNotOptimize(learner.sn_step(net, e).updated);
+  }
+}
+BENCHMARK(BM_FullClStep)->Arg(2)->Arg(3);
+
+/// The same 49-rule system in fuzzylite.
+struct FuzzyliteSystem {
+  std::unique_ptr<fl::Engine> engine = std::make_unique<fl::Engine>();
+  fl::InputVariable* e = nullptr;
+  fl::InputVariable* ec = nullptr;
+  fl::OutputVariable* out = nullptr;
+
+  FuzzyliteSystem() {
+    fl::fuzzylite::setMachEps(0.0);  // otherwise weak rules are dropped
+    const FnnShape s = shape_for(2);
+    const FnnParams p = default_params(s, std::vector<double>{1.0, 1.0}, std::vector<double>{1.0});
+    auto add_input = [&](const char* name, int i) {
+      auto* v = new fl::InputVariable(name, -kUniverse, kUniverse);
+      // fuzzylite's Gaussian is exp(-(x-mu)^2 / (2 s^2)); ours uses sigma^2.
+      for (int j = 0; j < 7; ++j) {
+        v->addTerm(new fl::Gaussian(std::string(kSevenLabels[static_cast<std::size_t>(j)]), p.centre(i, j),
+                                    p.sigma(i, j) / std::sqrt(2.0)));
+      }
+      v->setLockValueInRange(true);  // our layer B clamps to the universe as well
+      engine->addInputVariable(v);
+      return v;
+    };
+    e = add_input("e", 0);
+    ec = add_input("ec", 1);
+    out = new fl::OutputVariable("o", -kUniverse, kUniverse);
+    for (int j = 0; j < 7; ++j) {
+      out->addTerm(new fl::Constant(std::string(kSevenLabels[static_cast<std::size_t>(j)]), term_value(j, 7)));
+    }
+    out->setDefuzzifier(new fl::WeightedAverage("TakagiSugeno"));
+    out->setAggregation(nullptr);
+    engine->addOutputVariable(out);
+    auto* rules = new fl::RuleBlock;
+    rules->setConjunction(new fl::Minimum);
+    rules->setImplication(nullptr);
+    rules->setActivation(new fl::General);
+    for (int a = 0; a < 7; ++a) {
+      for (int b = 0; b < 7; ++b) {
+        const auto then = kSevenLabels[static_cast<std::size_t>(
+            kZhouTable1[static_cast<std::size_t>(a)][static_cast<std::size_t>(b)])];
+        rules->addRule(fl::Rule::parse("if e is " + std::string(kSevenLabels[static_cast<std::size_t>(a)]) +
+                                           " and ec is " + std::string(kSevenLabels[static_cast<std::size_t>(b)]) +
+                                           " then o is " + std::string(then),
+                                       engine.get()));
+      }
+    }
+    engine->addRuleBlock(rules);
+    std::string status;
+    if (!engine->isReady(&status)) throw std::runtime_error("fuzzylite engine not ready: " + status);
+  }
+
+  double eval(double x0, double x1) {
+    e->setValue(x0);
+    ec->setValue(x1);
+    engine->process();
+    return out->getValue();
+  }
+};
+
+void BM_FuzzyliteProcess(benchmark::State& state) {
+  FuzzyliteSystem fz;
+  InputStream in(2);
+  for (auto _ : state) {
+    const auto& x = in.next();
+    benchmark::DoNotOptimize(fz.eval(x(0), x(1)));
+  }
+  state.counters["rules"] = 49;
+}
+BENCHMARK(BM_FuzzyliteProcess);
+
+/// Keeps every run's time so that main() can print the ratios.
+class RecordingReporter : public benchmark::ConsoleReporter {
+ public:
+  std::map<std::string, double> ns;
+  void ReportRuns(const std::vector<Run>& runs) override {
+    for (const auto& r : runs) ns[r.benchmark_name()] = r.GetAdjustedCPUTime();
+    ConsoleReporter::ReportRuns(runs);
+  }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Same system, same answers: check before timing anything.
+  {
+    FuzzyliteSystem fz;
+    FnnNetwork net = make_network(2);
+    InputStream in(2);
+    double worst = 0;
+    for (int k = 0; k < 1024; ++k) {
+      const auto& x = in.next();
+      worst = std::max(worst, std::abs(fz.eval(x(0), x(1)) - net.forward(x)(0)));
+    }
+    std::printf("fuzzylite vs cncfnn on the same 49-rule system: max |difference| = %.3g over 1024 inputs\n", worst);
+    if (worst > 1e-9) {
+      std::fprintf(stderr, "the two systems disagree: the comparison would be meaningless\n");
+      return 1;
+    }
+  }
+  benchmark::Initialize(&argc, argv);
+  RecordingReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  auto get = [&](const char* name) {
+    const auto it = reporter.ns.find(name);
+    return it == reporter.ns.end() ? std::nan("") : it->second;
+  };
+  const double fl = get("BM_FuzzyliteProcess");
+  const double fwd = get("BM_Forward/2");
+  const double cl = get("BM_FullClStep/2");
+  std::printf("\nratios (49 rules, CPU time):\n");
+  std::printf("  fuzzylite process / cncfnn forward       = %8.1f   (goal >= 50)\n", fl / fwd);
+  std::printf("  full CL step / fuzzylite process         = %8.3f   (goal < 0.5)\n", cl / fl);
+  return 0;
+}

@@ -1,0 +1,177 @@
+// Model files: exact round trip, and every bad file gives an error naming the
+// file and the problem while the previous file stays intact.
+#include "config/model_store.hpp"
+
+#include <gtest/gtest.h>
+#include <gmock/gmock.h>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "core/fnn_feed_controller.hpp"
+#include "core/fnn_model_text.hpp"
+
+namespace cncfnn::config {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+class ModelStore : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("cncfnn-model-test-" + std::to_string(::getpid()) + "-" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  /// A model with learned parameters and covariance, not just the defaults.
+  static core::FnnModel learned_model() {
+    core::FnnFeedController ctl(core::FnnFeedControllerConfig{});
+    double ov = 100, f = 0;
+    for (int k = 0; k < 400; ++k) {
+      f += 0.2 * (7.5 * ov * (k < 200 ? 1.0 : 1.3) - f);
+      core::FeedControlInput in{f, 750.0, ov, 0.008, true};
+      ov = ctl.step(in).override_pct;
+    }
+    return ctl.model();
+  }
+
+  static std::string read(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+  static void write(const fs::path& p, const std::string& text) {
+    std::ofstream out(p, std::ios::binary | std::ios::trunc);
+    out << text;
+  }
+  void expect_load_error(const std::string& text, const std::string& what) {
+    const fs::path p = dir_ / "bad.model";
+    write(p, text);
+    try {
+      (void)load_model(p);
+      FAIL() << "loaded a bad file; expected: " << what;
+    } catch (const ModelFileError& e) {
+      EXPECT_THAT(e.what(), HasSubstr(p.string()));
+      EXPECT_THAT(e.what(), HasSubstr(what));
+    }
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(ModelStore, RoundTripIsExact) {
+  const core::FnnModel m = learned_model();
+  const fs::path p = dir_ / "m.model";
+  save_model_atomic(p, m);
+  const core::FnnModel back = load_model(p);
+  EXPECT_EQ(back.shape, m.shape);
+  EXPECT_EQ(back.params.wa, m.params.wa);
+  EXPECT_EQ(back.params.centre, m.params.centre);
+  EXPECT_EQ(back.params.sigma, m.params.sigma);
+  EXPECT_EQ(back.params.we, m.params.we);
+  EXPECT_EQ(back.params.wf, m.params.wf);
+  EXPECT_EQ(back.we_initial, m.we_initial);
+  EXPECT_EQ(back.learner.phase, m.learner.phase);
+  EXPECT_EQ(back.learner.cost_filtered, m.learner.cost_filtered);
+  EXPECT_EQ(back.learner.updates, m.learner.updates);
+  ASSERT_EQ(back.covariance.size(), 1u);
+  EXPECT_EQ(back.covariance[0], m.covariance[0]);
+  EXPECT_EQ(core::model_to_text(back), read(p));  // byte-identical re-save
+}
+
+TEST_F(ModelStore, MissingFileNamesTheFile) {
+  EXPECT_THROW(
+      {
+        try {
+          (void)load_model(dir_ / "nope.model");
+        } catch (const ModelFileError& e) {
+          EXPECT_THAT(e.what(), HasSubstr("nope.model"));
+          EXPECT_THAT(e.what(), HasSubstr("cannot open"));
+          throw;
+        }
+      },
+      ModelFileError);
+}
+
+TEST_F(ModelStore, TruncatedFileIsRejected) {
+  const std::string text = core::model_to_text(learned_model());
+  expect_load_error(text.substr(0, text.size() / 2), "truncated");
+  expect_load_error("", "empty");
+}
+
+TEST_F(ModelStore, CorruptedByteIsCaughtByTheChecksum) {
+  std::string text = core::model_to_text(learned_model());
+  const auto pos = text.find("we 0 ") + 7;
+  text[pos] = text[pos] == '1' ? '2' : '1';
+  expect_load_error(text, "checksum mismatch");
+}
+
+TEST_F(ModelStore, WrongVersionIsRejected) {
+  std::string text = core::model_to_text(learned_model());
+  text.replace(0, text.find('\n'), "cncfnn-model 7");
+  expect_load_error(text, "format version 7 is not supported");
+}
+
+TEST_F(ModelStore, WrongSizeIsRejected) {
+  std::string text = core::model_to_text(learned_model());
+  const auto start = text.find("wa ");
+  const auto end = text.find('\n', start);
+  text.replace(start, end - start, "wa 0.02");
+  expect_load_error(text, "'wa' has 1 values, expected 2");
+  std::string shape = core::model_to_text(learned_model());
+  shape.replace(shape.find("shape 2 7 1"), 11, "shape 2 9 1");
+  expect_load_error(shape, "'centre' has 7 values, expected 9");
+}
+
+TEST_F(ModelStore, NotANumberIsRejectedWithItsLine) {
+  std::string text = core::model_to_text(learned_model());
+  const auto at = text.find("centre 0 ") + 9;
+  text.insert(at, "x");
+  expect_load_error(text, ":4: 'x");
+}
+
+TEST_F(ModelStore, FailedSaveLeavesThePreviousFileIntact) {
+  const fs::path p = dir_ / "m.model";
+  const core::FnnModel good = learned_model();
+  save_model_atomic(p, good);
+  const std::string before = read(p);
+  core::FnnModel bad = good;
+  bad.params.sigma(0, 0) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(save_model_atomic(p, bad), ModelFileError);
+  EXPECT_EQ(read(p), before);
+  EXPECT_THROW(save_model_atomic(dir_ / "no-such-dir" / "m.model", good), ModelFileError);
+  EXPECT_EQ(read(p), before);
+  for (const auto& entry : fs::directory_iterator(dir_)) {
+    EXPECT_EQ(entry.path().filename(), "m.model") << "temporary file left behind";
+  }
+}
+
+TEST_F(ModelStore, KillDuringRepeatedSavesLeavesALoadableModel) {
+  const fs::path p = dir_ / "m.model";
+  const core::FnnModel m = learned_model();
+  save_model_atomic(p, m);
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    for (;;) save_model_atomic(p, m);  // killed below, mid-write at some point
+  }
+  ::usleep(200000);
+  ::kill(child, SIGKILL);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  const core::FnnModel back = load_model(p);
+  EXPECT_EQ(back.params.we, m.params.we);
+}
+
+}  // namespace
+}  // namespace cncfnn::config

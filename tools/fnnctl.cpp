@@ -1,0 +1,132 @@
+// fnnctl: create, evaluate and inspect cncfnn model files.
+//   fnnctl init --out FILE          write the default model (Table 1, 7 terms)
+//   fnnctl eval FILE < "e ec" lines print the network output, 17 significant digits
+//   fnnctl rules FILE               the rule table in the layout of the paper's Table 3
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "config/model_store.hpp"
+#include "core/fnn_defaults.hpp"
+#include "core/fnn_feed_controller.hpp"
+#include "core/fnn_network.hpp"
+
+namespace {
+
+using namespace cncfnn;
+
+int cmd_init(const std::string& out, double error_range_n, double rate_range, double output_gain,
+             const std::string& tnorm) {
+  core::FnnFeedControllerConfig c;
+  c.error_range_n = error_range_n;
+  c.error_rate_range_n_per_s = rate_range;
+  c.output_gain_pct = output_gain;
+  c.tnorm = tnorm == "product" ? core::TNorm::kProduct : core::TNorm::kMin;
+  config::save_model_atomic(out, c.default_model());
+  return 0;
+}
+
+int cmd_eval(const std::string& file) {
+  const core::FnnModel m = config::load_model(file);
+  core::FnnNetwork net(m.shape, m.params);
+  Eigen::VectorXd x(m.shape.inputs);
+  std::string line;
+  int line_no = 0;
+  while (std::getline(std::cin, line)) {
+    ++line_no;
+    std::istringstream in(line);
+    std::vector<double> values;
+    std::string word;
+    while (in >> word) {
+      std::size_t used = 0;
+      double v = 0;
+      try {
+        v = std::stod(word, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != word.size()) {
+        std::fprintf(stderr, "fnnctl eval: stdin line %d: '%s' is not a number\n", line_no, word.c_str());
+        return 2;
+      }
+      values.push_back(v);
+    }
+    if (values.empty()) continue;
+    if (static_cast<int>(values.size()) != m.shape.inputs) {
+      std::fprintf(stderr, "fnnctl eval: stdin line %d: %zu values, the model has %d inputs\n", line_no,
+                   values.size(), m.shape.inputs);
+      return 2;
+    }
+    for (int i = 0; i < m.shape.inputs; ++i) x(i) = values[static_cast<std::size_t>(i)];
+    const Eigen::VectorXd& o = net.forward(x);
+    for (int k = 0; k < m.shape.outputs; ++k) std::printf(k == 0 ? "%.17g" : " %.17g", o(k));
+    std::printf("\n");
+  }
+  return 0;
+}
+
+int cmd_rules(const std::string& file) {
+  const core::FnnModel m = config::load_model(file);
+  if (m.shape.inputs != 2) {
+    std::fprintf(stderr, "fnnctl rules: %s has %d inputs; the table layout needs 2 (e, ec)\n", file.c_str(),
+                 m.shape.inputs);
+    return 2;
+  }
+  const int t = m.shape.terms;
+  for (int k = 0; k < m.shape.outputs; ++k) {
+    if (m.shape.outputs > 1) std::printf("output %d\n", k);
+    std::printf("%-6s", "e\\ec");
+    for (int j = 0; j < t; ++j) std::printf("%-6s", std::string(core::term_label(j, t)).c_str());
+    std::printf("\n");
+    for (int je = 0; je < t; ++je) {
+      std::printf("%-6s", std::string(core::term_label(je, t)).c_str());
+      for (int jc = 0; jc < t; ++jc) {
+        const int l = je * t + jc;
+        const int now = core::nearest_term(m.params.we(k, l), t);
+        const int was = core::nearest_term(m.we_initial(k, l), t);
+        std::string cell(core::term_label(now, t));
+        if (now != was) cell += "*";
+        std::printf("%-6s", cell.c_str());
+      }
+      std::printf("\n");
+    }
+  }
+  std::printf("*: rule moved from its initial label\n");
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"fnnctl: create, evaluate and inspect cncfnn model files"};
+  app.require_subcommand(1);
+  std::string out, file;
+  double error_range = 300.0, rate_range = 20000.0, output_gain = 0.5;
+  std::string tnorm = "min";
+  auto* init = app.add_subcommand("init", "write the default model (paper's Table 1)");
+  init->add_option("--out", out, "model file to write")->required();
+  init->add_option("--error-range-n", error_range, "|e| at the universe edge (N)")->check(CLI::PositiveNumber);
+  init->add_option("--error-rate-range-n-per-s", rate_range, "|ec| at the universe edge (N/s)")
+      ->check(CLI::PositiveNumber);
+  init->add_option("--output-gain-pct", output_gain, "override change per universe unit per step (%)")
+      ->check(CLI::PositiveNumber);
+  init->add_option("--tnorm", tnorm, "layer D t-norm")->check(CLI::IsMember({"min", "product"}));
+  auto* eval = app.add_subcommand("eval", "read 'e ec' lines on stdin, print the output per line");
+  eval->add_option("FILE", file, "model file")->required();
+  auto* rules = app.add_subcommand("rules", "print the rule table (rows e, columns ec), * = moved");
+  rules->add_option("FILE", file, "model file")->required();
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (*init) return cmd_init(out, error_range, rate_range, output_gain, tnorm);
+    if (*eval) return cmd_eval(file);
+    if (*rules) return cmd_rules(file);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "fnnctl: %s\n", e.what());
+    return 2;
+  }
+  return 1;
+}
