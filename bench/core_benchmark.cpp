@@ -171,7 +171,13 @@ class RecordingReporter : public benchmark::ConsoleReporter {
  public:
   std::map<std::string, double> ns;
   void ReportRuns(const std::vector<Run>& runs) override {
-    for (const auto& r : runs) ns[r.benchmark_name()] = r.GetAdjustedCPUTime();
+    for (const auto& r : runs) {
+      if (r.run_type == Run::RT_Aggregate) {
+        if (r.aggregate_name == "median") ns[r.run_name.str()] = r.GetAdjustedCPUTime();
+      } else if (!ns.count(r.run_name.str())) {
+        ns[r.run_name.str()] = r.GetAdjustedCPUTime();
+      }
+    }
     ConsoleReporter::ReportRuns(runs);
   }
 };

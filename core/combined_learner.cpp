@@ -8,8 +8,7 @@ namespace cncfnn::core {
 
 CombinedLearner::CombinedLearner(const FnnNetwork& network, const CombinedLearningConfig& config)
     : config_(config),
-      nominal_wa_(network.params().wa),
-      nominal_wf_(network.params().wf),
+      reference_(network.params()),
       grad_(network.shape()),
       sens_(network.shape()),
       candidate_(network.shape()),
@@ -187,9 +186,11 @@ LearnResult CombinedLearner::sn_step(FnnNetwork& network,
       continue;
     }
     const double lim = config_.consequent_limit;
+    const double trust = config_.consequent_trust_region;
     for (int l = 0; l < network.rules(); ++l) {
       const double v = p.we(k, l) + delta_(l);
-      const double c = std::clamp(v, -lim, lim);
+      const double ref = reference_.we(k, l);
+      const double c = std::clamp(std::clamp(v, ref - trust, ref + trust), -lim, lim);
       if (c != v) r.flags |= kControllerFlagParamClamped;
       p.we(k, l) = c;
     }
@@ -208,8 +209,15 @@ std::uint32_t CombinedLearner::apply_guards(FnnParams& p) const noexcept {
   const int n = static_cast<int>(p.centre.rows());
   const int t = static_cast<int>(p.centre.cols());
   const double gap = config_.min_centre_gap;
+  const double trust = config_.centre_trust_region;
   for (int i = 0; i < n; ++i) {
-    for (int j = 0; j < t; ++j) p.sigma(i, j) = clamp_to(p.sigma(i, j), config_.min_sigma, 1e6);
+    for (int j = 0; j < t; ++j) {
+      const double s_ref = reference_.sigma(i, j);
+      p.sigma(i, j) = clamp_to(p.sigma(i, j), std::max(config_.min_sigma, config_.width_ratio_min * s_ref),
+                               std::max(config_.min_sigma, config_.width_ratio_max * s_ref));
+      const double c_ref = reference_.centre(i, j);
+      p.centre(i, j) = clamp_to(p.centre(i, j), c_ref - trust, c_ref + trust);
+    }
     // Centres ordered and inside the universe: sweep up, then down.
     p.centre(i, 0) = clamp_to(p.centre(i, 0), -kUniverse, kUniverse - gap * (t - 1));
     for (int j = 1; j < t; ++j) {
@@ -218,13 +226,13 @@ std::uint32_t CombinedLearner::apply_guards(FnnParams& p) const noexcept {
     for (int j = t - 2; j >= 0; --j) {
       p.centre(i, j) = clamp_to(p.centre(i, j), -kUniverse, p.centre(i, j + 1) - gap);
     }
-    const double a = config_.gain_ratio_min * nominal_wa_(i);
-    const double b = config_.gain_ratio_max * nominal_wa_(i);
+    const double a = config_.gain_ratio_min * reference_.wa(i);
+    const double b = config_.gain_ratio_max * reference_.wa(i);
     p.wa(i) = clamp_to(p.wa(i), std::min(a, b), std::max(a, b));
   }
   for (int k = 0; k < static_cast<int>(p.wf.size()); ++k) {
-    const double a = config_.gain_ratio_min * nominal_wf_(k);
-    const double b = config_.gain_ratio_max * nominal_wf_(k);
+    const double a = config_.gain_ratio_min * reference_.wf(k);
+    const double b = config_.gain_ratio_max * reference_.wf(k);
     p.wf(k) = clamp_to(p.wf(k), std::min(a, b), std::max(a, b));
   }
   return clamped ? kControllerFlagParamClamped : kControllerFlagNone;

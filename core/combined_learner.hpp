@@ -11,10 +11,12 @@
 //   Phases on the filtered cost E_f with hysteresis: EBP -> SN at eps_ebp,
 //     SN -> converged at eps_sn, back to SN above resume_sn_factor * eps_sn,
 //     back to EBP above back_to_ebp_factor * eps_ebp.
-//   Guards after every update: widths >= min_sigma, centres ordered at least
-//     min_centre_gap apart inside the universe, gains within their ratio band
-//     of the nominal gains, |We| <= consequent_limit; a non-finite candidate is
-//     rejected and the previous parameters kept.
+//   Guards after every update, relative to the reference parameters (those the
+//     network had when the learner was built): widths >= min_sigma and within
+//     their ratio band, centres within centre_trust_region and ordered at least
+//     min_centre_gap apart inside the universe, gains within their ratio band,
+//     We within consequent_trust_region and |We| <= consequent_limit; a
+//     non-finite candidate is rejected and the previous parameters kept.
 // No allocation after construction.
 
 #include <cstdint>
@@ -47,8 +49,8 @@ struct LearnerState {
 
 class CombinedLearner {
  public:
-  /// Sized for `network`. Its current wa and wf become the nominal gains for the
-  /// gain guards. Throws std::invalid_argument if the config is invalid.
+  /// Sized for `network`. Its current parameters become the reference of the
+  /// guards' trust regions. Throws std::invalid_argument if the config is invalid.
   CombinedLearner(const FnnNetwork& network, const CombinedLearningConfig& config);
 
   /// One learning step. Precondition: network.forward(x) was the last call on
@@ -81,8 +83,7 @@ class CombinedLearner {
 
   CombinedLearningConfig config_;
   LearnerState state_;
-  Eigen::VectorXd nominal_wa_;
-  Eigen::VectorXd nominal_wf_;
+  FnnParams reference_;  // parameters at construction: centre of the trust regions
   std::vector<RecursiveLeastSquares> rls_;
 
   // Work space.

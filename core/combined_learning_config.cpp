@@ -48,6 +48,10 @@ std::vector<std::string> CombinedLearningConfig::problems() const {
   check(p, "gain_ratio_min", gain_ratio_min, 0, 1, true, false);
   check(p, "gain_ratio_max", gain_ratio_max, 1, kBig, false, false);
   check(p, "consequent_limit", consequent_limit, 0, kBig, true, false);
+  check(p, "consequent_trust_region", consequent_trust_region, 0, kBig, false, false);
+  check(p, "centre_trust_region", centre_trust_region, 0, kBig, false, false);
+  check(p, "width_ratio_min", width_ratio_min, 0, 1, false, false);
+  check(p, "width_ratio_max", width_ratio_max, 1, kBig, false, false);
   return p;
 }
 

@@ -56,6 +56,11 @@ struct CombinedLearningConfig {
   double gain_ratio_min = 0.1;       ///< wa, wf stay within [min, max] x their nominal value
   double gain_ratio_max = 10.0;
   double consequent_limit = 6.0;     ///< |We| <= limit (the universe)
+  // Trust regions around the reference parameters (defaults: off).
+  double consequent_trust_region = 1e9;  ///< |We - We_ref| <= this
+  double centre_trust_region = 1e9;      ///< |C - C_ref| <= this
+  double width_ratio_min = 0.0;          ///< sigma >= ratio x sigma_ref
+  double width_ratio_max = 1e9;          ///< sigma <= ratio x sigma_ref
 
   /// Every problem as "field = value: must be ..."; empty when valid.
   [[nodiscard]] std::vector<std::string> problems() const;

@@ -43,6 +43,13 @@ CombinedLearningConfig default_feed_learning_config() {
   c.weight_wa = 0.0;
   c.weight_wf = 0.0;
   c.step_fraction = 0.01;
+  // Trust regions around Table 1: the learned controller stays a bounded
+  // perturbation of the fixed one, whose loop is stable. One label (2 units)
+  // for a consequent is the size of change the paper's Table 3 shows.
+  c.consequent_trust_region = 2.0;
+  c.centre_trust_region = 0.5;
+  c.width_ratio_min = 0.7;
+  c.width_ratio_max = 1.5;
   return c;
 }
 

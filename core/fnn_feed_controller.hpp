@@ -20,6 +20,9 @@
 //              assignment as in Procyk-Mamdani's self-organising controller).
 //            The gains wa, wf are not learned online by default (weights 0):
 //            in this loop their gradient only ever asks for more loop gain.
+//            The other parameters stay in trust regions around Table 1
+//            (default_feed_learning_config()); without them the rule table
+//            winds up over minutes of cutting (shown in the tests).
 // With learning off the same class is the fixed Table-1 "fuzzy" controller.
 //
 // The output gain wf is per controller step. The step period is this

@@ -24,7 +24,6 @@ FnnNetwork::FnnNetwork(const FnnShape& shape)
   u_ = Eigen::VectorXd::Zero(n);
   mu_ = Eigen::MatrixXd::Zero(n, shape_.terms);
   d_ = Eigen::VectorXd::Zero(rules_);
-  argmin_.assign(static_cast<std::size_t>(rules_), 0);
   p_ = Eigen::VectorXd::Zero(rules_);
   f_ = Eigen::VectorXd::Zero(shape_.outputs);
   out_ = Eigen::VectorXd::Zero(shape_.outputs);
@@ -78,14 +77,15 @@ const Eigen::VectorXd& FnnNetwork::forward(const Eigen::Ref<const Eigen::VectorX
     x_used_(i) = xi;
     u_(i) = clamped;
   }
-  // Layer C.
-  for (int i = 0; i < n; ++i) {
-    for (int j = 0; j < shape_.terms; ++j) {
-      const double r = (u_(i) - params_.centre(i, j)) / params_.sigma(i, j);
-      mu_(i, j) = std::exp(-r * r);
-    }
+  // Layers C and D. The default shape (2 inputs x 7 terms, min) gets a
+  // fixed-size kernel the compiler can unroll; the result is identical.
+  if (n == 2 && shape_.terms == 7 && shape_.tnorm == TNorm::kMin) {
+    memberships_and_rules_fixed<7>();
+  } else {
+    for (int j = 0; j < shape_.terms; ++j) mu_.col(j) = u_;
+    mu_.array() = (-((mu_.array() - params_.centre.array()) / params_.sigma.array()).square()).exp();
+    fire_rules();
   }
-  fire_rules();
   // Layer E, with the winner-takes-all fallback when nothing fires.
   firing_sum_ = d_.sum();
   winner_takes_all_ = !(firing_sum_ >= kMinFiringSum) || !std::isfinite(firing_sum_);
@@ -93,12 +93,34 @@ const Eigen::VectorXd& FnnNetwork::forward(const Eigen::Ref<const Eigen::VectorX
     flags_ |= kForwardFlagNoFiring;
     fire_nearest_rule();
   } else {
-    p_ = d_ / firing_sum_;
+    p_ = d_ * (1.0 / firing_sum_);
   }
   // Layers F-G.
-  f_.noalias() = params_.we * p_;
+  if (shape_.outputs == 1) {
+    f_(0) = Eigen::Map<const Eigen::VectorXd>(params_.we.data(), rules_).dot(p_);
+  } else {
+    f_.noalias() = params_.we * p_;
+  }
   out_ = params_.wf.cwiseProduct(f_);
   return out_;
+}
+
+template <int kTerms>
+void FnnNetwork::memberships_and_rules_fixed() noexcept {
+  using Block = Eigen::Array<double, 2, kTerms>;
+  Block u;
+  u.row(0).setConstant(u_(0));
+  u.row(1).setConstant(u_(1));
+  const Eigen::Map<const Block> c(params_.centre.data());
+  const Eigen::Map<const Block> s(params_.sigma.data());
+  Eigen::Map<Block> mu(mu_.data());
+  mu = (-((u - c) / s).square()).exp();
+  // Rule (a, b) fires min(mu_0a, mu_1b); the arg-min is recovered in backward().
+  using Column = Eigen::Array<double, kTerms, 1>;
+  const Column second = mu.row(1).transpose();
+  for (int a = 0; a < kTerms; ++a) {
+    Eigen::Map<Column>(d_.data() + a * kTerms) = second.min(mu(0, a));
+  }
 }
 
 void FnnNetwork::fire_rules() noexcept {
@@ -108,16 +130,8 @@ void FnnNetwork::fire_rules() noexcept {
   for (int l = 0; l < rules_; ++l) {
     if (shape_.tnorm == TNorm::kMin) {
       double best = mu_(0, idx[0]);
-      std::uint8_t arg = 0;
-      for (int i = 1; i < n; ++i) {
-        const double v = mu_(i, idx[static_cast<std::size_t>(i)]);
-        if (v < best) {  // strict: a tie keeps the lower input index
-          best = v;
-          arg = static_cast<std::uint8_t>(i);
-        }
-      }
+      for (int i = 1; i < n; ++i) best = std::min(best, mu_(i, idx[static_cast<std::size_t>(i)]));
       d_(l) = best;
-      argmin_[static_cast<std::size_t>(l)] = arg;
     } else {
       double prod = 1.0;
       for (int i = 0; i < n; ++i) prod *= mu_(i, idx[static_cast<std::size_t>(i)]);
@@ -171,8 +185,17 @@ void FnnNetwork::backward(const Eigen::Ref<const Eigen::VectorXd>& dj_do,
   for (int l = 0; l < rules_; ++l) {
     const double dd = (dp_(l) - mean_dp) / firing_sum_;
     if (shape_.tnorm == TNorm::kMin) {
-      const int i = argmin_[static_cast<std::size_t>(l)];
-      dmu_(i, idx[static_cast<std::size_t>(i)]) += dd;
+      // The input that set d_l; strict '<' so a tie keeps the lower input index.
+      int arg = 0;
+      double best = mu_(0, idx[0]);
+      for (int i = 1; i < n; ++i) {
+        const double v = mu_(i, idx[static_cast<std::size_t>(i)]);
+        if (v < best) {
+          best = v;
+          arg = i;
+        }
+      }
+      dmu_(arg, idx[static_cast<std::size_t>(arg)]) += dd;
     } else {
       for (int i = 0; i < n; ++i) {
         double others = 1.0;

@@ -85,6 +85,8 @@ class FnnNetwork {
   static constexpr int kMaxInputs = 4;
 
   void fire_rules() noexcept;
+  template <int kTerms>
+  void memberships_and_rules_fixed() noexcept;
   void fire_nearest_rule() noexcept;
 
   FnnShape shape_;
@@ -98,7 +100,6 @@ class FnnNetwork {
   std::array<bool, kMaxInputs> clamped_{};
   Eigen::MatrixXd mu_;           // layer C, n x T
   Eigen::VectorXd d_;            // layer D
-  std::vector<std::uint8_t> argmin_;  // min t-norm: input that set d_l
   Eigen::VectorXd p_;            // layer E
   Eigen::VectorXd f_;            // layer F
   Eigen::VectorXd out_;          // layer G

@@ -1,5 +1,7 @@
 #include "core/recursive_least_squares.hpp"
 
+#include <Eigen/Dense>
+
 #include <cmath>
 #include <stdexcept>
 
@@ -33,12 +35,18 @@ void RecursiveLeastSquares::set_covariance(const Eigen::MatrixXd& q) {
   q_ = q;
 }
 
+Eigen::MatrixXd RecursiveLeastSquares::covariance() const {
+  return q_.selfadjointView<Eigen::Lower>();
+}
+
 std::uint32_t RecursiveLeastSquares::update(const Eigen::Ref<const Eigen::VectorXd>& phi,
                                             double error, double forgetting, double max_trace,
                                             Eigen::Ref<Eigen::VectorXd> delta) noexcept {
   delta.setZero();
   if (phi.squaredNorm() == 0.0) return kRlsFlagSkipped;
-  qphi_.noalias() = q_ * phi;
+  // Only the lower triangle of Q is kept up to date: Q is symmetric, and
+  // updating half of it halves the cost of the rank-one step.
+  qphi_.noalias() = q_.selfadjointView<Eigen::Lower>() * phi;
   const double denom = forgetting + phi.dot(qphi_);
   if (!(denom > 0.0) || !std::isfinite(denom) || !std::isfinite(error)) {
     reset();
@@ -47,19 +55,10 @@ std::uint32_t RecursiveLeastSquares::update(const Eigen::Ref<const Eigen::Vector
   std::uint32_t flags = kRlsFlagNone;
   delta = qphi_ * (error / denom);
   // Q - Q phi phi' Q / denom, with Q symmetric so phi' Q = (Q phi)'.
-  q_.noalias() -= (qphi_ / denom) * qphi_.transpose();
-  // Keep Q exactly symmetric against rounding drift.
-  const int n = static_cast<int>(q_.rows());
-  for (int c = 0; c < n; ++c) {
-    for (int r = c + 1; r < n; ++r) {
-      const double avg = 0.5 * (q_(r, c) + q_(c, r));
-      q_(r, c) = avg;
-      q_(c, r) = avg;
-    }
-  }
+  q_.selfadjointView<Eigen::Lower>().rankUpdate(qphi_, -1.0 / denom);
   if (forgetting < 1.0) {
     if (q_.trace() / forgetting <= max_trace) {
-      q_ /= forgetting;
+      q_.triangularView<Eigen::Lower>() *= 1.0 / forgetting;
     } else {
       flags |= kRlsFlagForgettingSuspended;
     }

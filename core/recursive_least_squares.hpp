@@ -42,7 +42,10 @@ class RecursiveLeastSquares {
                        double forgetting, double max_trace,
                        Eigen::Ref<Eigen::VectorXd> delta) noexcept;
 
-  [[nodiscard]] const Eigen::MatrixXd& covariance() const noexcept { return q_; }
+  /// The full symmetric covariance (allocates: for saving and tests).
+  [[nodiscard]] Eigen::MatrixXd covariance() const;
+  /// Trace of the covariance, without allocating.
+  [[nodiscard]] double covariance_trace() const noexcept { return q_.trace(); }
   /// For loading a saved state. Throws std::invalid_argument on a size mismatch
   /// or a non-finite / asymmetric matrix.
   void set_covariance(const Eigen::MatrixXd& q);
@@ -50,7 +53,7 @@ class RecursiveLeastSquares {
 
  private:
   double q0_;
-  Eigen::MatrixXd q_;
+  Eigen::MatrixXd q_;  // only the lower triangle is maintained
   Eigen::VectorXd qphi_;
 };
 

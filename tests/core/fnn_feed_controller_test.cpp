@@ -79,6 +79,39 @@ TEST(FnnFeedController, PapersEquation56SignWithTable1IsPositiveFeedback) {
   EXPECT_GT(std::abs(r.final_force_n - 750.0), 300.0);
 }
 
+/// Eight simulated minutes of depth steps between 0.6 and 1.8 of nominal; returns
+/// the worst deviation of the force from the reference over the settled second
+/// half of each 12 s segment.
+double worst_settled_error_over_long_run(const FnnFeedControllerConfig& c) {
+  FnnFeedController ctl(c);
+  LaggedPlant plant;
+  double ov = 100.0, worst = 0.0;
+  const int segment = 1500;
+  for (int k = 0; k < 60000; ++k) {
+    plant.depth = 0.6 + 0.15 * ((k / segment * 7919) % 9);
+    const double f = plant.step(ov);
+    if (k % segment > segment / 2) worst = std::max(worst, std::abs(f - 750.0));
+    FeedControlInput in{f, 750.0, ov, 0.008, true};
+    ov = std::clamp(ctl.step(in).override_pct, 0.0, 254.0);
+  }
+  return worst;
+}
+
+TEST(FnnFeedController, OnlineLearningStaysStableOverALongRunOfDepthSteps) {
+  FnnFeedControllerConfig c;
+  EXPECT_LT(worst_settled_error_over_long_run(c), 0.05 * 750.0);
+}
+
+TEST(FnnFeedController, WithoutTrustRegionsTheRuleTableWindsUpOverALongRun) {
+  // The failure the trust regions exist for (docs/zhou-fnn.md).
+  FnnFeedControllerConfig c;
+  c.learning_config.consequent_trust_region = 1e9;
+  c.learning_config.centre_trust_region = 1e9;
+  c.learning_config.width_ratio_min = 0.0;
+  c.learning_config.width_ratio_max = 1e9;
+  EXPECT_GT(worst_settled_error_over_long_run(c), 0.2 * 750.0);
+}
+
 TEST(FnnFeedController, NonFiniteForceHoldsTheAppliedOverride) {
   FnnFeedController ctl(FnnFeedControllerConfig{});
   FeedControlInput in{std::numeric_limits<double>::quiet_NaN(), 750.0, 83.0, 0.008, true};
