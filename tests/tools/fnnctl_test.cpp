@@ -1,0 +1,102 @@
+// fnnctl end to end: the binary is run as a user would run it.
+#include <gtest/gtest.h>
+#include <gmock/gmock.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "config/model_store.hpp"
+#include "core/fnn_defaults.hpp"
+#include "core/fnn_feed_controller.hpp"
+#include "core/fnn_network.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+struct Result {
+  int status;
+  std::string out;
+};
+
+Result run(const std::string& args, const std::string& stdin_text = "") {
+  const fs::path in = fs::temp_directory_path() / ("fnnctl-in-" + std::to_string(::getpid()));
+  std::ofstream(in) << stdin_text;
+  const std::string cmd = std::string(FNNCTL_PATH) + " " + args + " < " + in.string() + " 2>&1";
+  FILE* p = ::popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, p)) out += buf;
+  const int status = ::pclose(p);
+  fs::remove(in);
+  return {WEXITSTATUS(status), out};
+}
+
+class Fnnctl : public ::testing::Test {
+ protected:
+  fs::path model_ = fs::temp_directory_path() / ("fnnctl-" + std::to_string(::getpid()) + ".model");
+  void TearDown() override { fs::remove(model_); }
+};
+
+TEST_F(Fnnctl, EvalPrintsTheNetworkOutputWith17SignificantDigits) {
+  ASSERT_EQ(run("init --out " + model_.string()).status, 0);
+  const Result r = run("eval " + model_.string(), "0 0\n300 0\n\n-150 5000\n");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const cncfnn::core::FnnModel m = cncfnn::config::load_model(model_);
+  cncfnn::core::FnnNetwork net(m.shape, m.params);
+  std::string expected;
+  for (auto [e, ec] : {std::pair{0.0, 0.0}, {300.0, 0.0}, {-150.0, 5000.0}}) {
+    Eigen::Vector2d x(e, ec);
+    char line[64];
+    std::snprintf(line, sizeof line, "%.17g\n", net.forward(x)(0));
+    expected += line;
+  }
+  EXPECT_EQ(r.out, expected);
+}
+
+TEST_F(Fnnctl, EvalRejectsABadLineNamingIt) {
+  ASSERT_EQ(run("init --out " + model_.string()).status, 0);
+  Result r = run("eval " + model_.string(), "1 2\n1 x\n");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.out, HasSubstr("stdin line 2: 'x' is not a number"));
+  r = run("eval " + model_.string(), "1 2 3\n");
+  EXPECT_THAT(r.out, HasSubstr("stdin line 1: 3 values, the model has 2 inputs"));
+}
+
+TEST_F(Fnnctl, RulesShowsTable1WithoutStarsForTheDefaultModel) {
+  ASSERT_EQ(run("init --out " + model_.string()).status, 0);
+  const Result r = run("rules " + model_.string());
+  ASSERT_EQ(r.status, 0);
+  EXPECT_THAT(r.out, HasSubstr("e\\ec  NB    NM    NS    ZO    PS    PM    PB"));
+  EXPECT_THAT(r.out, HasSubstr("ZO    PM    PS    PS    ZO    NS    NS    NM"));
+  EXPECT_EQ(r.out.find("* "), std::string::npos);
+}
+
+TEST_F(Fnnctl, RulesStarsEveryRuleThatMovedFromItsInitialLabel) {
+  cncfnn::core::FnnModel m = cncfnn::core::FnnFeedControllerConfig{}.default_model();
+  m.params.we(0, 3 * 7 + 3) = 2.4;   // ZO/ZO: ZO -> PS
+  m.params.we(0, 0) = 6.0 - 0.9;     // still nearest PB: no star
+  cncfnn::config::save_model_atomic(model_, m);
+  const Result r = run("rules " + model_.string());
+  ASSERT_EQ(r.status, 0);
+  EXPECT_THAT(r.out, HasSubstr("ZO    PM    PS    PS    PS*   NS    NS    NM"));
+  EXPECT_THAT(r.out, HasSubstr("NB    PB    PB    PB    PB    PM    PS    ZO"));
+}
+
+TEST_F(Fnnctl, ACorruptedModelIsAnErrorNamingTheFile) {
+  ASSERT_EQ(run("init --out " + model_.string()).status, 0);
+  {
+    std::fstream f(model_, std::ios::in | std::ios::out);
+    f.seekp(40);
+    f.put('9');
+  }
+  const Result r = run("rules " + model_.string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.out, HasSubstr(model_.string()));
+}
+
+}  // namespace
