@@ -1,1 +1,13 @@
 # config targets
+find_package(yaml-cpp REQUIRED)
+
+# cncfnn_config: strict YAML reading (every problem with file:line:col, key,
+# value and allowed range) and the config structs built on it.
+add_library(cncfnn_config STATIC
+  config_error.cpp
+  yaml_lint.cpp
+  yaml_reader.cpp
+)
+target_include_directories(cncfnn_config PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(cncfnn_config PUBLIC cncfnn_core yaml-cpp)
+cncfnn_set_warnings(cncfnn_config)
