@@ -1,1 +1,19 @@
 # sim targets
+# cncfnn_sim: plant and instrument models (cutting force, Kistler 9257A,
+# charge amplifier, PCL-818HG, FANUC CNC), the machine that advances them
+# together, scenario files and the closed-loop runner.
+add_library(cncfnn_sim STATIC
+  charge_amplifier.cpp
+  cut_geometry.cpp
+  dynamometer.cpp
+  fanuc_cnc.cpp
+  machine_model.cpp
+  material.cpp
+  milling_force_model.cpp
+  pcl818hg.cpp
+  second_order_filter.cpp
+)
+target_include_directories(cncfnn_sim PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(cncfnn_sim PUBLIC cncfnn_core cncfnn_config)
+target_compile_definitions(cncfnn_sim PRIVATE CNCFNN_SIM_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+cncfnn_set_warnings(cncfnn_sim)

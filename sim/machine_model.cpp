@@ -1,0 +1,86 @@
+#include "sim/machine_model.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+namespace cncfnn::sim {
+
+namespace {
+
+double checked_scan_dt(const MachineConfig& c) {
+  if (!(c.adc.scan_rate_hz > 0.0) || c.adc.scan_rate_hz * 3.0 > 100000.0) {
+    throw std::invalid_argument("MachineModel: A/D scan rate must be in (0, 33333] Hz (100 kS/s over 3 channels)");
+  }
+  if (c.adc.range_code < 0 || c.adc.range_code >= kAdRangeCount) {
+    throw std::invalid_argument("MachineModel: A/D range code must be 0..11");
+  }
+  if (!(c.spindle_rpm > 0.0) || !(c.max_advance_s > 0.0)) {
+    throw std::invalid_argument("MachineModel: spindle_rpm and max_advance_s must be > 0");
+  }
+  return 1.0 / c.adc.scan_rate_hz;
+}
+
+double max_depth(const MachineConfig& c) {
+  const double d = c.geometry.max_axial_depth_mm();
+  return d > 0.0 ? d : 1.0;
+}
+
+}  // namespace
+
+MachineModel::MachineModel(const MachineConfig& config, std::uint64_t seed)
+    : config_(config),
+      force_model_(config.tool, config.material, config.milling_mode, max_depth(config), config.axial_disks),
+      dynamometer_(config.dynamometer, checked_scan_dt(config)),
+      amplifier_(config.amplifier, std::abs(config.dynamometer.sensitivity_x_pc_per_n),
+                 std::abs(config.dynamometer.sensitivity_y_pc_per_n), std::abs(config.dynamometer.sensitivity_z_pc_per_n),
+                 checked_scan_dt(config)),
+      cnc_(config.cnc, checked_scan_dt(config)),
+      rng_(seed),
+      range_(kPcl818hgRanges[static_cast<std::size_t>(config.adc.range_code)]),
+      scan_ns_(std::llround(1e9 / config.adc.scan_rate_hz)),
+      spindle_rad_per_scan_(2.0 * std::numbers::pi * config.spindle_rpm / 60.0 / config.adc.scan_rate_hz) {
+  const auto max_scans = static_cast<std::size_t>(std::ceil(config.max_advance_s * config.adc.scan_rate_hz)) + 1;
+  words_.assign(3 * max_scans, 0);
+  truth_.x_mm = cnc_.position_mm();
+}
+
+void MachineModel::scan() noexcept {
+  cnc_.step();
+  spindle_angle_rad_ = std::fmod(spindle_angle_rad_ + spindle_rad_per_scan_, 2.0 * std::numbers::pi);
+  const double x = cnc_.position_mm();
+  const double feed_mm_per_s = cnc_.actual_feed_mm_per_min() / 60.0;
+  const double c = feed_mm_per_s / (config_.tool.teeth * config_.spindle_rpm / 60.0);
+  const CuttingForce f = force_model_.force(spindle_angle_rad_, x, c, config_.geometry);
+  const DynamometerCharge q = dynamometer_.step(f);
+  const AmplifierOutput v = amplifier_.step(q, rng_);
+
+  const std::uint16_t w[3] = {ad_word(config_.adc.channel_x, ad_code(v.vx_v, range_)),
+                              ad_word(config_.adc.channel_y, ad_code(v.vy_v, range_)),
+                              ad_word(config_.adc.channel_z, ad_code(v.vz_v, range_))};
+  for (std::uint16_t word : w) {
+    if (word_count_ < words_.size()) {
+      words_[word_count_++] = word;
+    } else {
+      ++dropped_words_;
+    }
+  }
+  truth_.t_s = static_cast<double>(next_scan_ns_) * 1e-9;
+  truth_.x_mm = x;
+  truth_.depth = config_.geometry.at(x);
+  truth_.force = f;
+  truth_.feed_per_tooth_mm = c;
+  truth_.over_range = truth_.over_range || q.over_range;
+}
+
+void MachineModel::advance(std::int64_t dt_ns) noexcept {
+  word_count_ = 0;
+  truth_.over_range = false;
+  t_ns_ += dt_ns;
+  while (next_scan_ns_ < t_ns_) {
+    scan();
+    next_scan_ns_ += scan_ns_;
+  }
+}
+
+}  // namespace cncfnn::sim

@@ -1,0 +1,94 @@
+#include "sim/milling_force_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+namespace cncfnn::sim {
+
+namespace {
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+}
+
+MillingForceModel::MillingForceModel(const ToolGeometry& tool, const MaterialCoefficients& material, MillingMode mode,
+                                     double max_axial_depth_mm, int axial_disks)
+    : tool_(tool), material_(material), mode_(mode) {
+  if (!(tool.diameter_mm > 0.0) || tool.teeth < 1 || !(tool.helix_deg >= 0.0 && tool.helix_deg < 90.0)) {
+    throw std::invalid_argument("MillingForceModel: need diameter > 0, teeth >= 1, 0 <= helix < 90 deg");
+  }
+  if (!(max_axial_depth_mm > 0.0) || axial_disks < 1) {
+    throw std::invalid_argument("MillingForceModel: need max axial depth > 0 and at least one disk");
+  }
+  const double r0 = 0.5 * tool.diameter_mm;
+  const double tan_helix = std::tan(tool.helix_deg * std::numbers::pi / 180.0);
+  dz_mm_ = max_axial_depth_mm / axial_disks;
+  disks_.reserve(static_cast<std::size_t>(axial_disks));
+  for (int k = 0; k < axial_disks; ++k) {
+    const double z = (k + 0.5) * dz_mm_;
+    Disk d{};
+    d.z_low_mm = k * dz_mm_;
+    if (tool.type == ToolType::kBallEnd && z < r0) {
+      d.radius_mm = std::sqrt(r0 * r0 - (r0 - z) * (r0 - z));
+      d.sin_kappa = d.radius_mm / r0;
+      d.cos_kappa = (r0 - z) / r0;
+    } else {
+      d.radius_mm = r0;
+      d.sin_kappa = 1.0;
+      d.cos_kappa = 0.0;
+    }
+    d.lag_rad = z * tan_helix / r0;
+    d.width_mm = dz_mm_ / d.sin_kappa;
+    disks_.push_back(d);
+  }
+}
+
+template <class DepthAt>
+CuttingForce MillingForceModel::evaluate(double spindle_angle_rad, double x_tool_mm, double feed_per_tooth_mm,
+                                         const DepthAt& depth_at) const noexcept {
+  const MaterialCoefficients& m = material_;
+  const double r0 = 0.5 * tool_.diameter_mm;
+  const double pitch = kTwoPi / tool_.teeth;
+  CuttingForce f;
+  for (const Disk& d : disks_) {
+    for (int j = 0; j < tool_.teeth; ++j) {
+      double phi = std::fmod(spindle_angle_rad + j * pitch - d.lag_rad, kTwoPi);
+      if (phi < 0.0) phi += kTwoPi;
+      if (phi > std::numbers::pi) continue;  // teeth on the far half never cut in these geometries
+      const double s = std::sin(phi);
+      const double c = std::cos(phi);
+      const CutDepth depth = depth_at(x_tool_mm + d.radius_mm * s);
+      const double fraction = std::clamp((depth.axial_mm - d.z_low_mm) / dz_mm_, 0.0, 1.0);
+      if (fraction <= 0.0 || depth.radial_mm <= 0.0) continue;
+      // Entry/exit from the lateral boundary of the material, w = R0 - ae.
+      const double w = r0 - depth.radial_mm;
+      if (w >= d.radius_mm) continue;
+      const double swept = std::acos(std::max(-1.0, w / d.radius_mm));
+      const bool in_cut = mode_ == MillingMode::kUp ? phi <= swept : phi >= std::numbers::pi - swept;
+      if (!in_cut) continue;
+      const double h = feed_per_tooth_mm * s * d.sin_kappa;
+      const double db = d.width_mm * fraction;
+      const double dft = (m.ktc_n_per_mm2 * h + m.kte_n_per_mm) * db;
+      const double dfr = (m.krc_n_per_mm2 * h + m.kre_n_per_mm) * db;
+      const double dfa = (m.kac_n_per_mm2 * h + m.kae_n_per_mm) * db;
+      f.fx_n += -dft * c - dfr * d.sin_kappa * s - dfa * d.cos_kappa * s;
+      f.fy_n += dft * s - dfr * d.sin_kappa * c - dfa * d.cos_kappa * c;
+      f.fz_n += dfr * d.cos_kappa - dfa * d.sin_kappa;
+    }
+  }
+  return f;
+}
+
+CuttingForce MillingForceModel::force(double spindle_angle_rad, double x_tool_mm, double feed_per_tooth_mm,
+                                      const CutGeometry& geometry) const noexcept {
+  return evaluate(spindle_angle_rad, x_tool_mm, feed_per_tooth_mm,
+                  [&geometry](double x) noexcept { return geometry.at(x); });
+}
+
+CuttingForce MillingForceModel::force_uniform(double spindle_angle_rad, double feed_per_tooth_mm,
+                                              double axial_depth_mm, double radial_depth_mm) const noexcept {
+  const CutDepth depth{axial_depth_mm, radial_depth_mm};
+  return evaluate(spindle_angle_rad, 0.0, feed_per_tooth_mm, [depth](double) noexcept { return depth; });
+}
+
+}  // namespace cncfnn::sim
