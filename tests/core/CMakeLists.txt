@@ -1,1 +1,4 @@
 cncfnn_add_test(test_learning_phase SOURCES learning_phase_test.cpp LIBS cncfnn_core)
+cncfnn_add_test(test_force_conditioner SOURCES force_conditioner_test.cpp LIBS cncfnn_core)
+cncfnn_add_test(test_pi_feed_controller SOURCES pi_feed_controller_test.cpp LIBS cncfnn_core)
+cncfnn_add_test(test_constant_feed_controller SOURCES constant_feed_controller_test.cpp LIBS cncfnn_core)
