@@ -3,7 +3,11 @@
 # charge amplifier, PCL-818HG, FANUC CNC), the machine that advances them
 # together, scenario files and the closed-loop runner.
 add_library(cncfnn_sim STATIC
+  ad_decoder.cpp
   charge_amplifier.cpp
+  closed_loop_runner.cpp
+  run_metrics.cpp
+  run_report.cpp
   cut_geometry.cpp
   dynamometer.cpp
   fanuc_cnc.cpp
@@ -11,6 +15,8 @@ add_library(cncfnn_sim STATIC
   material.cpp
   milling_force_model.cpp
   pcl818hg.cpp
+  scenario.cpp
+  scenario_schema.cpp
   second_order_filter.cpp
 )
 target_include_directories(cncfnn_sim PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,0 +1,74 @@
+#pragma once
+// A simulation scenario: the machine (cutter, workpiece, path, instruments,
+// CNC) and the control loop around it, as plain structs. Loaded from YAML
+// through the strict reader (every key required, units in the key names,
+// every problem reported with file:line:col, key, value and allowed range).
+// default_scenario() is the paper's set-up: Ti6Al4V, ball-end mill, 1200 rpm,
+// 750 N reference (Zhou, Li, Jin 2002, Table 2 and Section 5).
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+#include "core/constant_feed_controller.hpp"
+#include "core/fnn_feed_controller.hpp"
+#include "core/force_conditioner.hpp"
+#include "core/pi_feed_controller.hpp"
+#include "sim/machine_model.hpp"
+
+namespace cncfnn::sim {
+
+enum class ControllerKind : std::uint8_t {
+  kFnn = 0,       ///< Zhou FNN with combined learning online
+  kFuzzy = 1,     ///< the same network, fixed Table 1, no learning
+  kPi = 2,        ///< fixed-gain PI
+  kConstant = 3,  ///< programmed feed, no control
+};
+
+[[nodiscard]] std::string_view to_string(ControllerKind kind) noexcept;
+
+/// The loop around the plant (what the daemon does each period, simplified).
+struct ControlSettings {
+  ControllerKind controller = ControllerKind::kFnn;
+  double reference_force_n = 750.0;
+  double loop_period_s = 0.001;        ///< A/D block read and conditioning period
+  double controller_period_s = 0.008;  ///< controller step period (one PMC scan)
+  core::ConditioningMode conditioning = core::ConditioningMode::kToothPeak;
+  double lowpass_cutoff_hz = 10.0;     ///< conditioning kLowPass only
+  double min_override_pct = 10.0;      ///< supervisor clamp
+  double max_override_pct = 200.0;
+  double max_override_step_pct = 20.0; ///< supervisor slew limit per controller step
+  double air_override_pct = 100.0;     ///< override while not cutting (AFC's idle feed)
+  double cut_detect_force_n = 150.0;   ///< conditioned force above which the tool is cutting
+  double settle_band_pct = 5.0;        ///< settling band around the reference for the summary
+  double trace_period_s = 0.008;       ///< CSV row period
+};
+
+struct Scenario {
+  std::string name = "paper-default";
+  std::string description = "Zhou et al. 2002 set-up";
+  std::uint64_t seed = 1;
+  double time_limit_s = 120.0;
+  MachineConfig machine;
+  ControlSettings control;
+  core::PiFeedControllerConfig pi;
+  core::ConstantFeedControllerConfig constant;
+  core::FnnFeedControllerConfig fnn;
+};
+
+/// The paper's set-up with one depth step, used when no file is given and as
+/// the template of the reference scenarios.
+[[nodiscard]] Scenario default_scenario();
+
+/// Loads a scenario file; throws config::ConfigError with every problem.
+/// The material named in the file is looked up in `materials_path`.
+[[nodiscard]] Scenario load_scenario(const std::string& path,
+                                     const std::string& materials_path = default_materials_path());
+/// Same from text (`name` stands for the file in messages).
+[[nodiscard]] Scenario parse_scenario(const std::string& text, const std::string& name,
+                                      const std::string& materials_path = default_materials_path());
+
+/// The scenario as a complete YAML file that load_scenario() reads back equal.
+[[nodiscard]] std::string scenario_to_yaml(const Scenario& scenario);
+
+}  // namespace cncfnn::sim

@@ -1,0 +1,169 @@
+// cncfnn-sim: closed-loop milling simulation on the command line.
+//   cncfnn-sim run SCENARIO.yaml [SCENARIO2.yaml ...]   CSV trace + JSON summary per run
+//   cncfnn-sim compare SCENARIO.yaml                    all controllers, one table (+ Markdown)
+//   cncfnn-sim default-scenario                         the paper's set-up as a scenario file
+// Exit codes: 0 ok, 1 runtime failure, 2 bad scenario or command line.
+
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <optional>
+
+#include "config/config_error.hpp"
+#include "config/model_store.hpp"
+#include "core/fnn_feed_controller.hpp"
+#include "sim/closed_loop_runner.hpp"
+#include "sim/run_report.hpp"
+#include "sim/scenario.hpp"
+
+namespace {
+
+using namespace cncfnn;
+
+std::optional<sim::ControllerKind> parse_kind(const std::string& s) {
+  for (auto k : {sim::ControllerKind::kFnn, sim::ControllerKind::kFuzzy, sim::ControllerKind::kPi,
+                 sim::ControllerKind::kConstant}) {
+    if (sim::to_string(k) == s) return k;
+  }
+  return std::nullopt;
+}
+
+// A progress bar on stdout only when stdout is a terminal.
+sim::ClosedLoopRunner::Progress progress_bar(const std::string& label) {
+  if (isatty(STDOUT_FILENO) == 0) return {};
+  return [label](double f) {
+    const int width = 40;
+    const int filled = static_cast<int>(f * width + 0.5);
+    std::printf("\r%-28s [%s%s] %3d%%", label.c_str(), std::string(static_cast<std::size_t>(filled), '#').c_str(),
+                std::string(static_cast<std::size_t>(width - filled), ' ').c_str(), static_cast<int>(f * 100 + 0.5));
+    if (f >= 1.0) std::printf("\n");
+    std::fflush(stdout);
+  };
+}
+
+void write_file(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error("cannot write " + path.string());
+  out << text;
+}
+
+sim::RunSummary run_one(const sim::Scenario& scenario, core::FeedController& controller,
+                        const std::filesystem::path& out_dir, bool write_trace) {
+  const std::string stem = scenario.name + "-" + std::string(controller.name());
+  std::ofstream csv;
+  sim::ClosedLoopRunner::TraceSink sink;
+  if (write_trace) {
+    csv.open(out_dir / (stem + ".csv"));
+    if (!csv) throw std::runtime_error("cannot write " + (out_dir / (stem + ".csv")).string());
+    csv << sim::trace_csv_header() << '\n';
+    sink = [&csv](const sim::TraceRow& r) { csv << sim::trace_csv_row(r) << '\n'; };
+  }
+  sim::ClosedLoopRunner runner(scenario, controller);
+  sim::RunSummary summary = runner.run(sink, progress_bar(stem));
+  write_file(out_dir / (stem + ".json"), sim::summary_to_json(summary));
+  return summary;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"cncfnn-sim: closed-loop milling simulation (plant, instruments, FANUC, controller)"};
+  app.require_subcommand(1);
+  std::string materials = sim::default_materials_path();
+  app.add_option("--materials", materials, "materials data file")->check(CLI::ExistingFile);
+
+  std::vector<std::string> run_files;
+  std::string controller_name;
+  std::string out_dir = ".";
+  bool warm_start = false;
+  bool no_trace = false;
+  std::string model_in, model_out;
+  CLI::App* run = app.add_subcommand("run", "run scenarios; writes NAME-CONTROLLER.csv and .json");
+  run->add_option("scenarios", run_files, "scenario files, run in order")->required()->check(CLI::ExistingFile);
+  run->add_option("--controller", controller_name, "override the scenario's controller (fnn, fuzzy, pi, constant)");
+  run->add_option("--out-dir", out_dir, "directory for traces and summaries");
+  run->add_flag("--warm-start", warm_start, "keep one controller across the scenarios (learned model carries over)");
+  run->add_flag("--no-trace", no_trace, "skip the CSV trace");
+  run->add_option("--model-in", model_in, "fnn/fuzzy: start from this model file")->check(CLI::ExistingFile);
+  run->add_option("--model-out", model_out, "fnn/fuzzy: save the model after the last run");
+
+  std::string compare_file, markdown;
+  CLI::App* compare = app.add_subcommand("compare", "run every controller on one scenario; print one table");
+  compare->add_option("scenario", compare_file, "scenario file")->required()->check(CLI::ExistingFile);
+  compare->add_option("--markdown", markdown, "also write the table as Markdown to this file");
+  compare->add_option("--out-dir", out_dir, "directory for traces and summaries");
+  compare->add_flag("--no-trace", no_trace, "skip the CSV traces");
+
+  app.add_subcommand("default-scenario", "print the paper's set-up as a complete scenario file");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;
+  }
+
+  try {
+    if (app.got_subcommand("default-scenario")) {
+      std::cout << sim::scenario_to_yaml(sim::default_scenario());
+      return 0;
+    }
+    std::filesystem::create_directories(out_dir);
+    if (run->parsed()) {
+      std::vector<sim::Scenario> scenarios;
+      for (const std::string& f : run_files) scenarios.push_back(sim::load_scenario(f, materials));
+      std::optional<sim::ControllerKind> forced;
+      if (!controller_name.empty()) {
+        forced = parse_kind(controller_name);
+        if (!forced) {
+          std::cerr << "--controller " << controller_name << ": must be one of {fnn, fuzzy, pi, constant}\n";
+          return 2;
+        }
+      }
+      std::unique_ptr<core::FeedController> controller;
+      std::vector<sim::RunSummary> summaries;
+      for (const sim::Scenario& s : scenarios) {
+        const sim::ControllerKind kind = forced ? *forced : s.control.controller;
+        if (!controller || !warm_start) {
+          controller = sim::make_controller(s, kind);
+          if (!model_in.empty()) {
+            if (auto* fnn = dynamic_cast<core::FnnFeedController*>(controller.get())) {
+              fnn->load_model(config::load_model(model_in));
+            }
+          }
+        }
+        summaries.push_back(run_one(s, *controller, out_dir, !no_trace));
+        std::cout << sim::summary_to_json(summaries.back());
+      }
+      if (!model_out.empty()) {
+        if (auto* fnn = dynamic_cast<core::FnnFeedController*>(controller.get())) {
+          config::save_model_atomic(model_out, fnn->model());
+        }
+      }
+      return 0;
+    }
+    if (compare->parsed()) {
+      const sim::Scenario s = sim::load_scenario(compare_file, materials);
+      std::vector<sim::RunSummary> runs;
+      for (auto k : {sim::ControllerKind::kFnn, sim::ControllerKind::kFuzzy, sim::ControllerKind::kPi,
+                     sim::ControllerKind::kConstant}) {
+        auto controller = sim::make_controller(s, k);
+        runs.push_back(run_one(s, *controller, out_dir, !no_trace));
+      }
+      std::cout << sim::comparison_table(runs);
+      if (!markdown.empty()) write_file(markdown, sim::comparison_markdown(runs));
+      return 0;
+    }
+  } catch (const config::ConfigError& e) {
+    std::cerr << e.what() << '\n';
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "cncfnn-sim: " << e.what() << '\n';
+    return 1;
+  }
+  return 0;
+}
