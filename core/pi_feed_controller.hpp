@@ -15,8 +15,8 @@
 namespace cncfnn::core {
 
 struct PiFeedControllerConfig {
-  double kp_pct_per_n = 0.02;       ///< proportional gain, % override per N
-  double ki_pct_per_n_s = 0.5;      ///< integral gain, % override per N per s
+  double kp_pct_per_n = 0.3;        ///< proportional gain, % override per N (tuned: docs/simulation.md)
+  double ki_pct_per_n_s = 2.5;      ///< integral gain, % override per N per s
   double min_override_pct = 10.0;
   double max_override_pct = 200.0;
   double windup_tolerance_pct = 1.5;

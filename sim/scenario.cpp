@@ -27,11 +27,19 @@ std::string_view to_string(ControllerKind kind) noexcept {
 Scenario default_scenario() {
   Scenario s;
   s.name = "paper-default";
-  s.description = "Zhou et al. 2002 set-up: Ti6Al4V slot, ball-end mill, 1200 rpm, 750 N; one depth step";
+  s.description =
+      "Zhou et al. 2002 set-up: Ti6Al4V slot, 20 mm two-flute ball-end mill, 1200 rpm, 750 N; axial depth "
+      "2.0 -> 2.75 -> 3.5 mm; F programmed for 750 N at the deepest cut";
+  s.time_limit_s = 180.0;
+  s.machine.axial_disks = 24;
+  s.machine.adc.scan_rate_hz = 10000.0;
   s.machine.material = find_material(load_materials(default_materials_path()), "Ti6Al4V");
-  s.machine.geometry = CutGeometry({{0.0, 40.0, 2.0, 2.0, 20.0}, {40.0, 80.0, 3.0, 3.0, 20.0}});
+  s.machine.geometry =
+      CutGeometry({{0.0, 30.0, 2.0, 2.0, 20.0}, {30.0, 60.0, 2.75, 2.75, 20.0}, {60.0, 90.0, 3.5, 3.5, 20.0}});
   s.machine.cnc.path_start_mm = -15.0;
-  s.machine.cnc.path_end_mm = 95.0;
+  s.machine.cnc.path_end_mm = 105.0;
+  // 750 N (tooth peak) at 3.5 mm and 100 % override, measured with this model (docs/simulation.md).
+  s.machine.cnc.programmed_feed_mm_per_min = 140.0;
   s.pi.min_override_pct = s.control.min_override_pct;
   s.pi.max_override_pct = s.control.max_override_pct;
   s.fnn.period_s = s.control.controller_period_s;
@@ -227,7 +235,7 @@ Scenario parse_scenario(const std::string& text, const std::string& name, const 
   Loader loader(reader.root(), materials);
   detail::visit_scenario(loader, s);
   finish_derived(s);
-  if (reader.problems().empty()) cross_checks(reader.root(), s);
+  cross_checks(reader.root(), s);  // a value with a problem holds its (valid) default here
   const bool ok = reader.problems().empty();
   reader.finish();  // throws with every problem (unknown keys included)
   loader.finish_geometry(ok);

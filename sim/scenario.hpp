@@ -36,7 +36,7 @@ struct ControlSettings {
   core::ConditioningMode conditioning = core::ConditioningMode::kToothPeak;
   double lowpass_cutoff_hz = 10.0;     ///< conditioning kLowPass only
   double min_override_pct = 10.0;      ///< supervisor clamp
-  double max_override_pct = 200.0;
+  double max_override_pct = 250.0;
   double max_override_step_pct = 20.0; ///< supervisor slew limit per controller step
   double air_override_pct = 100.0;     ///< override while not cutting (AFC's idle feed)
   double cut_detect_force_n = 150.0;   ///< conditioned force above which the tool is cutting
@@ -56,8 +56,8 @@ struct Scenario {
   core::FnnFeedControllerConfig fnn;
 };
 
-/// The paper's set-up with one depth step, used when no file is given and as
-/// the template of the reference scenarios.
+/// The paper's set-up with the Fig. 5 depth steps (scenarios/fig05_*.yaml), used as
+/// the template of the reference scenarios and by `cncfnn-sim default-scenario`.
 [[nodiscard]] Scenario default_scenario();
 
 /// Loads a scenario file; throws config::ConfigError with every problem.

@@ -1,0 +1,118 @@
+#include "sim/scenario.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <regex>
+
+#include "config/config_error.hpp"
+
+namespace cncfnn::sim {
+namespace {
+
+std::string default_yaml() { return scenario_to_yaml(default_scenario()); }
+
+// Replace the first line matching `key: ...` (with its indentation) by `key: value`.
+std::string with(const std::string& yaml, const std::string& key, const std::string& value) {
+  const std::regex re("(\\n *" + key + "): [^\\n]*");
+  return std::regex_replace(yaml, re, "$1: " + value, std::regex_constants::format_first_only);
+}
+
+std::string error_of(const std::string& yaml) {
+  try {
+    (void)parse_scenario(yaml, "s.yaml");
+  } catch (const config::ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+int line_of(const std::string& yaml, const std::string& needle) {
+  const std::size_t pos = yaml.find(needle);
+  return pos == std::string::npos ? -1 : 1 + static_cast<int>(std::count(yaml.begin(), yaml.begin() + pos, '\n'));
+}
+
+TEST(Scenario, DefaultIsThePapersSetUp) {
+  const Scenario s = default_scenario();
+  EXPECT_EQ(s.machine.material.name, "Ti6Al4V");
+  EXPECT_EQ(s.machine.tool.type, ToolType::kBallEnd);
+  EXPECT_DOUBLE_EQ(s.machine.spindle_rpm, 1200.0);
+  EXPECT_DOUBLE_EQ(s.control.reference_force_n, 750.0);
+  EXPECT_EQ(s.control.controller, ControllerKind::kFnn);
+}
+
+TEST(Scenario, WrittenFileReadsBackToTheSameScenario) {
+  const std::string yaml = default_yaml();
+  const Scenario s = parse_scenario(yaml, "s.yaml");
+  EXPECT_EQ(scenario_to_yaml(s), yaml);
+  EXPECT_EQ(s.machine.geometry.segments().size(), 3u);
+  EXPECT_DOUBLE_EQ(s.machine.cnc.pmc_scan_s, 0.008);
+  EXPECT_DOUBLE_EQ(s.control.loop_period_s, 0.001);
+  EXPECT_DOUBLE_EQ(s.pi.max_override_pct, s.control.max_override_pct);
+  EXPECT_DOUBLE_EQ(s.fnn.period_s, s.control.controller_period_s);
+}
+
+TEST(Scenario, UnknownKeyIsRejectedWithItsLine) {
+  std::string yaml = default_yaml();
+  yaml.replace(yaml.find("  spindle_rpm: 1200"), 0, "  spindel_rpm: 1200\n");
+  const int line = line_of(yaml, "spindel_rpm");
+  const std::string e = error_of(yaml);
+  EXPECT_NE(e.find("s.yaml:" + std::to_string(line) + ":3: cutting.spindel_rpm: unknown key (known here: "),
+            std::string::npos)
+      << e;
+}
+
+TEST(Scenario, MissingKeyIsRejectedNamingItAndItsRange) {
+  std::string yaml = default_yaml();
+  const std::size_t at = yaml.find("  damping_ratio: 0.05\n");
+  yaml.erase(at, std::string("  damping_ratio: 0.05\n").size());
+  const std::string e = error_of(yaml);
+  EXPECT_NE(e.find("dynamometer.damping_ratio: missing required key (a number in (0, 1))"), std::string::npos) << e;
+  EXPECT_NE(e.find("1 problem in s.yaml"), std::string::npos) << e;
+}
+
+TEST(Scenario, OutOfRangeValueIsRejectedWithKeyValueRangeAndLine) {
+  const std::string yaml = with(default_yaml(), "spindle_rpm", "-1200");
+  const int line = line_of(yaml, "spindle_rpm: -1200");
+  EXPECT_EQ(error_of(yaml), "1 problem in s.yaml:\n  s.yaml:" + std::to_string(line) +
+                                ":16: cutting.spindle_rpm = -1200: must be in [10, 60000]");
+}
+
+TEST(Scenario, BadNamesAreRejectedWithTheAllowedSet) {
+  std::string yaml = with(default_yaml(), "controller", "fzzy");
+  yaml = with(yaml, "material", "Inconel");
+  const std::string e = error_of(yaml);
+  EXPECT_NE(e.find("control.controller = fzzy: must be one of {fnn, fuzzy, pi, constant}"), std::string::npos) << e;
+  EXPECT_NE(e.find("workpiece.material = Inconel: must be one of {Ti6Al4V, Al7075, AISI1045}"), std::string::npos) << e;
+  EXPECT_NE(e.find("2 problems"), std::string::npos) << e;
+}
+
+TEST(Scenario, OverlappingSegmentsAndCrossFieldProblemsAreReported) {
+  std::string yaml = default_yaml();
+  yaml.replace(yaml.find("{start_mm: 30,"), std::string("{start_mm: 30,").size(), "{start_mm: 25,");
+  yaml = with(yaml, "min_override_pct", "252");
+  const std::string e = error_of(yaml);
+  EXPECT_NE(e.find("workpiece.segments[1].start_mm = 25: must be >= end_mm of the segment before (30)"),
+            std::string::npos)
+      << e;
+  EXPECT_NE(e.find("control.max_override_pct = 250: must be >= min_override_pct (252)"), std::string::npos) << e;
+}
+
+TEST(Scenario, DuplicateKeyIsRejected) {
+  std::string yaml = default_yaml();
+  yaml.replace(yaml.find("  teeth: 2\n"), 0, "  teeth: 4\n");
+  EXPECT_NE(error_of(yaml).find("tool.teeth: duplicate key (first defined at line"), std::string::npos);
+}
+
+TEST(Scenario, EveryBundledScenarioLoads) {
+  int n = 0;
+  for (const auto& f : std::filesystem::directory_iterator(CNCFNN_SCENARIO_DIR)) {
+    if (f.path().extension() != ".yaml") continue;
+    EXPECT_NO_THROW((void)load_scenario(f.path().string())) << f.path();
+    ++n;
+  }
+  EXPECT_GE(n, 3);
+}
+
+}  // namespace
+}  // namespace cncfnn::sim
