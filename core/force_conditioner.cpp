@@ -13,6 +13,13 @@ ForceConditioner::ForceConditioner(const ForceConditionerConfig& config) : confi
   if (config.mode == ConditioningMode::kLowPass && !(config.lowpass_cutoff_hz > 0.0)) {
     throw std::invalid_argument("ForceConditioner: lowpass_cutoff_hz must be > 0");
   }
+  if (config.max_window_samples < 1) {
+    throw std::invalid_argument("ForceConditioner: max_window_samples must be >= 1");
+  }
+  const auto n = static_cast<std::size_t>(config.max_window_samples);
+  time_s_.assign(n, 0.0);
+  value_.assign(n, 0.0);
+  max_queue_.assign(n, 0);
 }
 
 double ForceConditioner::tooth_period_s(double spindle_rpm, int teeth) noexcept {
@@ -21,11 +28,40 @@ double ForceConditioner::tooth_period_s(double spindle_rpm, int teeth) noexcept 
 
 void ForceConditioner::reset() noexcept {
   value_n_ = 0.0;
-  updates_ = 0;
-  window_elapsed_s_ = 0.0;
-  window_max_n_ = 0.0;
-  window_sum_n_ = 0.0;
-  window_count_ = 0;
+  t_s_ = 0.0;
+  samples_ = 0;
+  head_ = tail_ = max_head_ = max_tail_ = 0;
+  window_sum_ = 0.0;
+}
+
+bool ForceConditioner::ready() const noexcept {
+  if (config_.mode == ConditioningMode::kLowPass) return samples_ > 0;
+  return samples_ > 0 && t_s_ >= config_.tooth_period_s * (1.0 - 1e-9);
+}
+
+void ForceConditioner::pop_oldest() noexcept {
+  const std::size_t n = time_s_.size();
+  window_sum_ -= value_[head_ % n];
+  if (max_head_ < max_tail_ && max_queue_[max_head_ % n] == head_) ++max_head_;
+  ++head_;
+}
+
+void ForceConditioner::push_window(double r) noexcept {
+  const std::size_t n = time_s_.size();
+  if (tail_ - head_ == n) {
+    pop_oldest();
+    ++overflowed_;
+  }
+  time_s_[tail_ % n] = t_s_;
+  value_[tail_ % n] = r;
+  window_sum_ += r;
+  while (max_head_ < max_tail_ && value_[max_queue_[(max_tail_ - 1) % n] % n] <= r) --max_tail_;
+  max_queue_[max_tail_ % n] = tail_;
+  ++max_tail_;
+  ++tail_;
+  // Keep samples newer than one period (tolerance for summed dt round-off).
+  const double oldest_allowed = t_s_ - config_.tooth_period_s * (1.0 - 1e-9);
+  while (tail_ - head_ > 1 && time_s_[head_ % n] <= oldest_allowed) pop_oldest();
 }
 
 void ForceConditioner::add(double fx_n, double fy_n, double dt_s) noexcept {
@@ -34,28 +70,20 @@ void ForceConditioner::add(double fx_n, double fy_n, double dt_s) noexcept {
     return;
   }
   const double r = std::hypot(fx_n, fy_n);
+  t_s_ += dt_s;  // each sample stands for the dt before it
+  ++samples_;
   if (config_.mode == ConditioningMode::kLowPass) {
     if (dt_s != last_dt_s_) {
       alpha_ = 1.0 - std::exp(-2.0 * std::numbers::pi * config_.lowpass_cutoff_hz * dt_s);
       last_dt_s_ = dt_s;
     }
-    value_n_ = updates_ == 0 ? r : value_n_ + alpha_ * (r - value_n_);
-    ++updates_;
+    value_n_ = samples_ == 1 ? r : value_n_ + alpha_ * (r - value_n_);
     return;
   }
-  window_elapsed_s_ += dt_s;
-  window_max_n_ = window_count_ == 0 ? r : std::max(window_max_n_, r);
-  window_sum_n_ += r;
-  ++window_count_;
-  // A window closes when its time is used up (tolerance for summed dt round-off).
-  if (window_elapsed_s_ >= config_.tooth_period_s * (1.0 - 1e-9)) {
-    value_n_ = config_.mode == ConditioningMode::kToothPeak ? window_max_n_
-                                                            : window_sum_n_ / static_cast<double>(window_count_);
-    ++updates_;
-    window_elapsed_s_ = std::max(0.0, window_elapsed_s_ - config_.tooth_period_s);
-    window_sum_n_ = 0.0;
-    window_count_ = 0;
-  }
+  push_window(r);
+  const std::size_t n = time_s_.size();
+  value_n_ = config_.mode == ConditioningMode::kToothPeak ? value_[max_queue_[max_head_ % n] % n]
+                                                          : window_sum_ / static_cast<double>(tail_ - head_);
 }
 
 }  // namespace cncfnn::core

@@ -80,9 +80,10 @@ RunSummary ClosedLoopRunner::run(const TraceSink& trace, const Progress& progres
   dec.scale_y_n_per_v = machine.scale_y_n_per_v();
   dec.scale_z_n_per_v = machine.scale_z_n_per_v();
 
-  core::ForceConditioner conditioner({c.conditioning,
-                                      core::ForceConditioner::tooth_period_s(s.machine.spindle_rpm, s.machine.tool.teeth),
-                                      c.lowpass_cutoff_hz});
+  const double tooth_period_s = core::ForceConditioner::tooth_period_s(s.machine.spindle_rpm, s.machine.tool.teeth);
+  core::ForceConditioner conditioner(
+      {c.conditioning, tooth_period_s, c.lowpass_cutoff_hz,
+       static_cast<int>(std::ceil(tooth_period_s * s.machine.adc.scan_rate_hz)) + 8});
   RunMetrics metrics(s);
   Supervisor supervisor{c.min_override_pct, c.max_override_pct, c.max_override_step_pct,
                         static_cast<double>(s.machine.cnc.initial_override_pct)};
