@@ -6,7 +6,22 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <atomic>
+#include <cstdlib>
+#include <new>
 #include <vector>
+
+// Allocation counter for the real-time proof below.
+namespace {
+std::atomic<long> g_allocations{0};
+}
+void* operator new(std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace cncfnn::core {
 namespace {
@@ -130,6 +145,16 @@ TEST(ForceConditioner, ResetForgetsTheWindow) {
   EXPECT_EQ(c.force_n(), 0.0);
   c.add(0.0, 10.0, kDt);
   EXPECT_DOUBLE_EQ(c.force_n(), 10.0);
+}
+
+TEST(ForceConditioner, AddAllocatesNothing) {
+  for (auto mode : {ConditioningMode::kToothPeak, ConditioningMode::kToothMean, ConditioningMode::kLowPass}) {
+    ForceConditioner c(cfg(mode, 0.025, 600));
+    const long before = g_allocations.load();
+    for (int i = 0; i < 100000; ++i) c.add(pulse(i * kDt, 0.025, 700.0), 0.5 * pulse(i * kDt, 0.025, 700.0), kDt);
+    c.reset();
+    EXPECT_EQ(g_allocations.load() - before, 0);
+  }
 }
 
 TEST(ForceConditioner, RejectsInvalidConfig) {

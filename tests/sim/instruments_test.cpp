@@ -81,6 +81,19 @@ TEST(ChargeAmplifier, NoiseHasTheConfiguredRms) {
   EXPECT_NEAR(std::sqrt(sum2 / n), 2.0, 0.05);
 }
 
+TEST(ChargeAmplifier, DriftRampsTheOutputAtChargeRateOverSensitivityAndScale) {
+  ChargeAmplifierParams p;
+  p.noise_n_rms = 0.0;
+  p.drift_pc_per_s = 0.03;
+  ChargeAmplifier amp(p, 7.5, 7.5, 3.7, 1.0 / 1000.0);
+  Rng rng(1);
+  AmplifierOutput v;
+  for (int i = 0; i < 100000; ++i) v = amp.step({}, rng);  // 100 s
+  // 3 pC of drift -> -3 / (7.5 * 200) V, i.e. -0.4 N in x.
+  EXPECT_NEAR(v.vx_v * p.scale_xy_n_per_v, -0.4, 0.001);
+  EXPECT_NEAR(v.vz_v * p.scale_z_n_per_v, -3.0 / 3.7, 0.001);
+}
+
 TEST(Pcl818hg, LsbIsSpanOver4096AndZeroVoltsIsMidScale) {
   const AdRange r = kPcl818hgRanges[8];
   EXPECT_DOUBLE_EQ(r.min_v, -10.0);

@@ -1,7 +1,11 @@
 #include "sim/machine_model.hpp"
 
+#include "sim/ad_decoder.hpp"
+
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <complex>
@@ -141,6 +145,36 @@ TEST(MachineModel, AdvanceAllocatesNothing) {
     m.advance(1'000'000);
   }
   EXPECT_EQ(g_allocations.load() - before, 0);
+}
+
+TEST(MachineModel, ForceBeyondTheAmplifierScaleSaturatesTheAdAtItsRail) {
+  MachineConfig c = steady_slot();
+  c.amplifier.scale_xy_n_per_v = 20.0;  // +-10 V = +-200 N: the cut clips
+  MachineModel m(c, 13);
+  AdDecoderConfig d;
+  d.scale_x_n_per_v = d.scale_y_n_per_v = 20.0;
+  std::array<DecodedForce, 64> out{};
+  std::uint32_t flags = 0;
+  double peak = 0.0;
+  for (int i = 0; i < 600; ++i) {
+    m.advance(1'000'000);
+    const std::size_t n = decode_ad_block(m.ad_words(), d, out, flags);
+    for (std::size_t k = 0; k < n; ++k) peak = std::max(peak, std::abs(out[k].fy_n));
+  }
+  EXPECT_NE(flags & kAdDecodeFlagRail, 0u);
+  EXPECT_LE(peak, 200.0);
+  EXPECT_GT(peak, 199.0);
+}
+
+TEST(MachineModel, DecoderFlagsAWordFromAnotherChannel) {
+  MachineModel m(steady_slot(), 1);
+  m.advance(1'000'000);
+  AdDecoderConfig d;
+  d.channel_y = 5;  // the driver expects y on channel 5; the card sends channel 1
+  std::array<DecodedForce, 64> out{};
+  std::uint32_t flags = 0;
+  EXPECT_EQ(decode_ad_block(m.ad_words(), d, out, flags), 0u);
+  EXPECT_EQ(flags, static_cast<std::uint32_t>(kAdDecodeFlagWrongChannel));
 }
 
 TEST(MachineModel, RejectsTooFastAScanRate) {
