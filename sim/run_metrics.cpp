@@ -113,6 +113,7 @@ void RunMetrics::finish(RunSummary& summary) const {
   summary.steady_state_error_pct = sse_n > 0 ? sse_sum / static_cast<double>(sse_n) * 100.0 : 0.0;
   summary.steady_state_abs_error_pct = sse_n > 0 ? sse_abs_sum / static_cast<double>(sse_n) * 100.0 : 0.0;
   summary.settled_max_abs_error_pct = settled_max;
+  summary.settled_samples = sse_n;
 }
 
 }  // namespace cncfnn::sim

@@ -49,8 +49,10 @@ std::vector<Metric> metrics() {
       {"mean overshoot [%]", [](const RunSummary& r) { return fmt("%.1f", r.mean_overshoot_pct); }},
       {"max overshoot [%]", [](const RunSummary& r) { return fmt("%.1f", r.max_overshoot_pct); }},
       {"mean settling time [s]", [](const RunSummary& r) { return or_na(r.mean_settling_time_s, "%.3f"); }},
-      {"steady-state error [%]", [](const RunSummary& r) { return fmt("%+.2f", r.steady_state_error_pct); }},
-      {"steady-state |error| [%]", [](const RunSummary& r) { return fmt("%.2f", r.steady_state_abs_error_pct); }},
+      {"steady-state error [%]",
+       [](const RunSummary& r) { return r.settled_samples == 0 ? "n/a" : fmt("%+.2f", r.steady_state_error_pct); }},
+      {"steady-state abs error [%]",
+       [](const RunSummary& r) { return r.settled_samples == 0 ? "n/a" : fmt("%.2f", r.steady_state_abs_error_pct); }},
       {"learning time EBP [ms]",
        [](const RunSummary& r) { return or_na(r.learning_time_ebp_s < 0 ? -1.0 : r.learning_time_ebp_s * 1e3, "%.0f"); }},
       {"learning time SN [ms]",
@@ -93,8 +95,9 @@ std::string summary_to_json(const RunSummary& r) {
   field("mean_overshoot_pct", json_number(r.mean_overshoot_pct));
   field("max_overshoot_pct", json_number(r.max_overshoot_pct));
   field("mean_settling_time_s", json_number(r.mean_settling_time_s));
-  field("steady_state_error_pct", json_signed(r.steady_state_error_pct));
-  field("steady_state_abs_error_pct", json_number(r.steady_state_abs_error_pct));
+  field("settled_samples", std::to_string(r.settled_samples));
+  field("steady_state_error_pct", r.settled_samples == 0 ? "null" : json_signed(r.steady_state_error_pct));
+  field("steady_state_abs_error_pct", r.settled_samples == 0 ? "null" : json_number(r.steady_state_abs_error_pct));
   field("settled_max_abs_error_pct", json_number(r.settled_max_abs_error_pct));
   field("learning_time_ebp_s", json_number(r.learning_time_ebp_s));
   field("learning_time_sn_s", json_number(r.learning_time_sn_s));
@@ -150,7 +153,9 @@ std::string comparison_markdown(const std::vector<RunSummary>& runs) {
   for (std::size_t i = 0; i < runs.size(); ++i) out += "---:|";
   out += "\n";
   for (const Metric& m : metrics()) {
-    out += std::string("| ") + m.label + " |";
+    out += "| ";
+    out += m.label;
+    out += " |";
     for (const RunSummary& r : runs) {
     out += " ";
     out += m.value(r);

@@ -64,7 +64,8 @@ struct RunSummary {
   double mean_overshoot_pct = 0.0;    ///< over depth increases (entry included)
   double max_overshoot_pct = 0.0;
   double mean_settling_time_s = -1.0; ///< over events that settled
-  double steady_state_error_pct = 0.0;  ///< mean over settled stretches
+  std::uint64_t settled_samples = 0;  ///< controller samples in settled stretches (0: none settled)
+  double steady_state_error_pct = 0.0;  ///< mean over settled stretches (only if settled_samples > 0)
   double steady_state_abs_error_pct = 0.0;
   double settled_max_abs_error_pct = -1.0;  ///< largest |F - ref| / ref once settled
   double learning_time_ebp_s = -1.0;  ///< first cut entry -> EBP reaches eps_ebp; -1: n/a
