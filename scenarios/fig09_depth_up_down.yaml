@@ -76,6 +76,8 @@ fnn:
   error_rate_range_n_per_s: 20000
   output_gain_pct: 0.5
   feedback_error_gain_pct_per_n: 0.015
+  reference_time_constant_ms: 50
+  learning_delay_steps: 4
   override_max_pct: 254
   learning:
     cost: quadratic
@@ -84,11 +86,11 @@ fnn:
     eta_centre: 0.01
     eta_sigma: 0.01
     eta_wf: 0.001
-    weight_wa: 1
+    weight_wa: 0
     weight_centre: 1
     weight_sigma: 1
-    weight_wf: 1
-    step_fraction: 1
+    weight_wf: 0
+    step_fraction: 0.01
     max_step_fraction: 1.5
     eps_ebp: 0.01
     eps_sn: 1e-04

@@ -220,9 +220,16 @@ void cross_checks(ConfigNode root, const Scenario& s) {
   if (s.control.loop_period_s * s.machine.adc.scan_rate_hz > 64.0) {
     control.fail("loop_period_ms", "must hold at most 64 A/D scans per loop (hal::kMaxForceSamplesPerBlock)");
   }
+  // What the controller itself rejects (FnnFeedControllerConfig::problems()), at the key when
+  // the field has one of the same name.
   ConfigNode fnn = root.child("fnn");
-  for (const std::string& p : s.fnn.learning_config.problems()) {
-    fnn.child("learning").fail(p.substr(0, p.find(' ')), "rejected by the learner: " + p);
+  for (const std::string& p : s.fnn.problems()) {
+    const std::string field = p.substr(0, p.find(' '));
+    if (field.rfind("learning.", 0) == 0) {
+      fnn.child("learning").fail(field.substr(9), "rejected by the controller: " + p);
+    } else {
+      fnn.fail(field, "rejected by the controller: " + p);
+    }
   }
 }
 

@@ -3,3 +3,8 @@
 add_executable(cncfnn-sim cncfnn_sim.cpp)
 target_link_libraries(cncfnn-sim PRIVATE cncfnn_sim cncfnn_model_store)
 cncfnn_set_warnings(cncfnn-sim)
+find_package(CLI11 CONFIG QUIET)
+
+add_executable(fnnctl fnnctl.cpp)
+target_link_libraries(fnnctl PRIVATE cncfnn_core cncfnn_model_store)
+cncfnn_set_warnings(fnnctl)
