@@ -1,4 +1,13 @@
 # tools targets
+# cncfnn-sim: the closed-loop simulator on the command line.
+add_executable(cncfnn-sim cncfnn_sim.cpp)
+target_link_libraries(cncfnn-sim PRIVATE cncfnn_sim cncfnn_model_store)
+cncfnn_set_warnings(cncfnn-sim)
+find_package(CLI11 CONFIG QUIET)
+
+add_executable(fnnctl fnnctl.cpp)
+target_link_libraries(fnnctl PRIVATE cncfnn_core cncfnn_model_store)
+cncfnn_set_warnings(fnnctl)
 add_executable(cncfnn-leeteng cncfnn-leeteng.cpp)
 target_link_libraries(cncfnn-leeteng PRIVATE cncfnn_core)
 cncfnn_set_warnings(cncfnn-leeteng)
