@@ -21,4 +21,5 @@ target_sources(cncfnn_core PRIVATE
   pi_feed_controller.cpp
   constant_feed_controller.cpp
 )
-target_sources(cncfnn_core PRIVATE fnn5_membership.cpp lee_teng_network.cpp gain_phase_margin.cpp)
+target_sources(cncfnn_core PRIVATE fnn5_membership.cpp lee_teng_network.cpp gain_phase_margin.cpp
+  fopdt_identification.cpp)

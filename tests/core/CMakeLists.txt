@@ -10,3 +10,4 @@ cncfnn_add_test(test_fnn_feed_controller SOURCES fnn_feed_controller_test.cpp LI
 cncfnn_add_test(test_fnn5_membership SOURCES fnn5_membership_test.cpp LIBS cncfnn_core)
 cncfnn_add_test(test_lee_teng_network SOURCES lee_teng_network_test.cpp LIBS cncfnn_core)
 cncfnn_add_test(test_gain_phase_margin SOURCES gain_phase_margin_test.cpp LIBS cncfnn_core)
+cncfnn_add_test(test_fopdt_identification SOURCES fopdt_identification_test.cpp LIBS cncfnn_core)
