@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <random>
@@ -220,6 +221,49 @@ TEST(LeeTengNetwork, RejectsBadInputSpecNamingTheInput) {
   }
   const std::array<LeeTengInputSpec, 1> one_term{LeeTengInputSpec{-1.0, 1.0, 1}};
   EXPECT_THROW(LeeTengNetwork(one_term, LeeTengOptions{}), std::invalid_argument);
+}
+
+}  // namespace cncfnn::core
+
+namespace cncfnn::core {
+
+// Smoke version of the reproduction (tools/cncfnn-leeteng example2, same
+// fixed choices): FNN5 with 9 rules learns the unit step on [-1, 1] from 41
+// samples to below the paper's 1.7e-4 in 1000 epochs, every update within
+// Theorem 1, every membership normalised.
+TEST(LeeTengNetwork, Example2Fnn5BeatsThePapersStepFunctionError) {
+  const std::array<LeeTengInputSpec, 1> inputs{LeeTengInputSpec{-1.0, 1.0, 9, LeeTengTermKind::kFnn5}};
+  LeeTengNetwork net(inputs, LeeTengOptions{});
+  Eigen::MatrixXd xs(41, 1);
+  Eigen::VectorXd ys(41);
+  for (int p = 0; p < 41; ++p) {
+    xs(p, 0) = -1.0 + 0.05 * p;
+    ys(p) = xs(p, 0) < 0.0 ? 0.0 : 1.0;
+  }
+  LeeTengTraining training;
+  training.rule = LeeTengRateRule::kOptimal;
+  training.max_rate_scale = 50.0;
+  training.rates = {0.1, 0.1, 0.0, 0.0, 0.0};
+  for (int epoch = 0; epoch < 1000; ++epoch) {
+    ASSERT_LT(net.train_epoch(xs, ys, training), LeeTengNetwork::kTheorem1Limit);
+  }
+  EXPECT_LT(net.mse(xs, ys), 1.7e-4);
+  for (int t = 0; t < 9; ++t) {
+    const Fnn5Membership* term = net.fnn5_term(0, t);
+    const double from = std::max(-1.0, term->lower());
+    const double to = std::min(1.0, term->upper());
+    double lo = 1e9;
+    double hi = -1e9;
+    for (int i = 0; i <= 2000; ++i) {
+      const double v = net.membership(0, t, from + (to - from) * i / 2000.0);
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+    EXPECT_GE(lo, -1e-9) << "term " << t;
+    EXPECT_LE(hi, 1.0 + 1e-9) << "term " << t;
+    EXPECT_LT(lo, 1e-3) << "term " << t;  // and the range is really [0, 1]
+    EXPECT_GT(hi, 1.0 - 1e-3) << "term " << t;
+  }
 }
 
 }  // namespace cncfnn::core
