@@ -1,1 +1,2 @@
 cncfnn_add_test(test_learning_phase SOURCES learning_phase_test.cpp LIBS cncfnn_core)
+cncfnn_add_test(test_safety_supervisor SOURCES safety_supervisor_test.cpp LIBS cncfnn_core)
