@@ -1,1 +1,49 @@
-# daemon targets
+# daemon/: the real-time loop, its threads, LCM telemetry and systemd glue.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)
+pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
+find_package(spdlog REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(Threads REQUIRED)
+find_program(LCM_GEN lcm-gen REQUIRED)
+
+# LCM message types: C++ headers generated at build time.
+set(CNCFNN_LCM_TYPES status_t event_t model_t)
+set(lcm_gen_dir ${CMAKE_CURRENT_BINARY_DIR}/lcmtypes)
+set(lcm_sources "")
+set(lcm_headers "")
+foreach(t ${CNCFNN_LCM_TYPES})
+  list(APPEND lcm_sources ${CMAKE_CURRENT_SOURCE_DIR}/lcm/${t}.lcm)
+  list(APPEND lcm_headers ${lcm_gen_dir}/cncfnn_lcm/${t}.hpp)
+endforeach()
+add_custom_command(
+  OUTPUT ${lcm_headers}
+  COMMAND ${LCM_GEN} --cpp --cpp-hpath ${lcm_gen_dir} ${lcm_sources}
+  DEPENDS ${lcm_sources}
+  COMMENT "lcm-gen: cncfnn_lcm types")
+add_custom_target(cncfnn_lcmtypes_gen DEPENDS ${lcm_headers})
+add_library(cncfnn_lcmtypes INTERFACE)
+target_include_directories(cncfnn_lcmtypes INTERFACE ${lcm_gen_dir})
+target_link_libraries(cncfnn_lcmtypes INTERFACE PkgConfig::LCM)
+add_dependencies(cncfnn_lcmtypes cncfnn_lcmtypes_gen)
+
+# Real-time building blocks (no LCM, no logging).
+add_library(cncfnn_daemon_rt STATIC
+  latency_histogram.cpp
+  periodic_timer.cpp
+  rt_loop.cpp
+  rt_setup.cpp
+)
+target_include_directories(cncfnn_daemon_rt PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(cncfnn_daemon_rt PUBLIC cncfnn_core Threads::Threads)
+cncfnn_set_warnings(cncfnn_daemon_rt)
+
+# Service side: telemetry publishing, systemd notification.
+add_library(cncfnn_daemon_service STATIC
+  lcm_publisher.cpp
+  sd_notifier.cpp
+)
+target_include_directories(cncfnn_daemon_service PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(cncfnn_daemon_service PUBLIC cncfnn_daemon_rt cncfnn_lcmtypes
+  PkgConfig::SYSTEMD spdlog::spdlog)
+cncfnn_set_warnings(cncfnn_daemon_service)

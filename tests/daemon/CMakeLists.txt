@@ -1,1 +1,12 @@
 # tests for daemon/
+add_library(cncfnn_alloc_lock_counter OBJECT alloc_lock_counter.cpp)
+target_include_directories(cncfnn_alloc_lock_counter PRIVATE ${PROJECT_SOURCE_DIR})
+cncfnn_set_warnings(cncfnn_alloc_lock_counter)
+
+cncfnn_add_test(test_rt_loop SOURCES rt_loop_test.cpp LIBS cncfnn_daemon_rt)
+cncfnn_add_test(test_spsc_channel SOURCES spsc_channel_test.cpp LIBS cncfnn_daemon_rt)
+cncfnn_add_test(test_sd_notifier SOURCES sd_notifier_test.cpp LIBS cncfnn_daemon_service)
+cncfnn_add_test(test_rt_allocation
+  SOURCES rt_alloc_test.cpp $<TARGET_OBJECTS:cncfnn_alloc_lock_counter>
+  LIBS cncfnn_daemon_rt ${CMAKE_DL_LIBS})
+set_target_properties(test_rt_allocation PROPERTIES ENABLE_EXPORTS ON)

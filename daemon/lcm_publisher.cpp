@@ -1,0 +1,78 @@
+#include "daemon/lcm_publisher.hpp"
+
+#include <stdexcept>
+
+#include "core/safety_supervisor.hpp"
+
+namespace cncfnn::daemon {
+
+cncfnn_lcm::status_t to_lcm(const TelemetryRecord& r, std::uint64_t drops) {
+  cncfnn_lcm::status_t m{};
+  m.t_ns = r.t_ns;
+  m.cycle = static_cast<int64_t>(r.cycle);
+  m.force_raw_n = r.force_raw_n;
+  m.force_n = r.force_n;
+  m.reference_n = r.reference_n;
+  m.override_request_pct = r.override_request_pct;
+  m.override_cmd_pct = r.override_cmd_pct;
+  m.override_applied_pct = r.override_applied_pct;
+  m.feed_mm_per_min = r.feed_mm_per_min;
+  m.programmed_feed_mm_per_min = r.programmed_feed_mm_per_min;
+  m.phase = static_cast<int8_t>(r.phase);
+  m.cost = r.cost;
+  m.mode = static_cast<int8_t>(r.mode);
+  m.feed_hold = r.feed_hold;
+  m.cycle_running = r.cycle_running;
+  m.learning = r.learning;
+  m.wake_latency_ns = static_cast<int32_t>(r.wake_latency_ns);
+  m.compute_ns = static_cast<int32_t>(r.compute_ns);
+  m.overruns = static_cast<int64_t>(r.overruns);
+  m.telemetry_drops = static_cast<int64_t>(drops);
+  m.supervisor_flags = static_cast<int32_t>(r.supervisor_flags);
+  m.sensor_faults = static_cast<int32_t>(r.sensor_faults);
+  m.controller_flags = static_cast<int32_t>(r.controller_flags);
+  m.samples = static_cast<int16_t>(r.samples);
+  return m;
+}
+
+cncfnn_lcm::event_t to_lcm(const EventRecord& r) {
+  cncfnn_lcm::event_t m{};
+  m.t_ns = r.t_ns;
+  m.cycle = static_cast<int64_t>(r.cycle);
+  m.kind = core::supervisor_flag_name(r.flag);
+  m.flag = static_cast<int32_t>(r.flag);
+  m.count = static_cast<int64_t>(r.count);
+  m.mode = static_cast<int8_t>(r.mode);
+  m.force_n = r.force_n;
+  m.override_cmd_pct = r.override_cmd_pct;
+  m.feed_hold = r.feed_hold;
+  return m;
+}
+
+LcmPublisher::LcmPublisher(const std::string& url, LcmChannels channels)
+    : lcm_(std::make_unique<lcm::LCM>(url)), channels_(std::move(channels)) {
+  if (!lcm_->good()) {
+    std::string msg = "LCM could not be initialised with URL '" + url + "'";
+    if (url.rfind("udpm://", 0) == 0) {
+      msg += ": udpm needs a multicast route, even on loopback; fix with "
+             "`ip route replace 239.255.0.0/16 dev lo` (as root)";
+    }
+    throw std::runtime_error(msg);
+  }
+}
+
+void LcmPublisher::publish(const TelemetryRecord& r, std::uint64_t drops) {
+  const auto m = to_lcm(r, drops);
+  if (lcm_->publish(channels_.status, &m) != 0) ++failures_;
+}
+
+void LcmPublisher::publish(const EventRecord& r) {
+  const auto m = to_lcm(r);
+  if (lcm_->publish(channels_.event, &m) != 0) ++failures_;
+}
+
+void LcmPublisher::publish(const cncfnn_lcm::model_t& m) {
+  if (lcm_->publish(channels_.model, &m) != 0) ++failures_;
+}
+
+}  // namespace cncfnn::daemon

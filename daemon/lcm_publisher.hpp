@@ -1,0 +1,46 @@
+#pragma once
+// Service-thread side of the telemetry: converts records to the generated
+// LCM types and publishes them. Not real-time.
+
+#include <lcm/lcm-cpp.hpp>
+
+#include <memory>
+#include <string>
+
+#include "cncfnn_lcm/event_t.hpp"
+#include "cncfnn_lcm/model_t.hpp"
+#include "cncfnn_lcm/status_t.hpp"
+#include "daemon/telemetry_record.hpp"
+
+namespace cncfnn::daemon {
+
+struct LcmChannels {
+  std::string status = "CNCFNN_STATUS";
+  std::string event = "CNCFNN_EVENT";
+  std::string model = "CNCFNN_MODEL";
+};
+
+/// Default URL: multicast on the host only (ttl=0).
+inline constexpr const char* kDefaultLcmUrl = "udpm://239.255.76.67:7667?ttl=0";
+
+[[nodiscard]] cncfnn_lcm::status_t to_lcm(const TelemetryRecord& r, std::uint64_t drops);
+[[nodiscard]] cncfnn_lcm::event_t to_lcm(const EventRecord& r);
+
+class LcmPublisher {
+ public:
+  /// Throws std::runtime_error naming the URL (and, for udpm, the multicast
+  /// route fix) if LCM cannot be initialised.
+  LcmPublisher(const std::string& url, LcmChannels channels);
+
+  void publish(const TelemetryRecord& r, std::uint64_t drops);
+  void publish(const EventRecord& r);
+  void publish(const cncfnn_lcm::model_t& m);
+  [[nodiscard]] std::uint64_t failures() const noexcept { return failures_; }
+
+ private:
+  std::unique_ptr<lcm::LCM> lcm_;
+  LcmChannels channels_;
+  std::uint64_t failures_ = 0;
+};
+
+}  // namespace cncfnn::daemon
