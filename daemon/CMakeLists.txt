@@ -47,3 +47,9 @@ target_include_directories(cncfnn_daemon_service PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cncfnn_daemon_service PUBLIC cncfnn_daemon_rt cncfnn_lcmtypes
   PkgConfig::SYSTEMD spdlog::spdlog)
 cncfnn_set_warnings(cncfnn_daemon_service)
+
+# Config structs and their strict loader.
+add_library(cncfnn_daemon_config STATIC daemon_config.cpp)
+target_include_directories(cncfnn_daemon_config PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(cncfnn_daemon_config PUBLIC cncfnn_config cncfnn_core)
+cncfnn_set_warnings(cncfnn_daemon_config)

@@ -10,3 +10,5 @@ cncfnn_add_test(test_rt_allocation
   SOURCES rt_alloc_test.cpp $<TARGET_OBJECTS:cncfnn_alloc_lock_counter>
   LIBS cncfnn_daemon_rt ${CMAKE_DL_LIBS})
 set_target_properties(test_rt_allocation PROPERTIES ENABLE_EXPORTS ON)
+cncfnn_add_test(test_daemon_config SOURCES daemon_config_test.cpp LIBS cncfnn_daemon_config)
+target_compile_definitions(test_daemon_config PRIVATE CNCFNN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,0 +1,109 @@
+# cncfnnd example configuration: the default, runs on the embedded simulation.
+# Every key is required; unknown keys are errors. Units are in the key names.
+
+loop:
+  period_us: 1000            # real-time loop period
+
+rt:
+  enabled: true              # try SCHED_FIFO, mlockall, CPU affinity
+  required: false            # true: refuse to run without them
+  priority: 80               # SCHED_FIFO priority 1..99
+  cpu: 1                     # CPU for the loop thread, -1 = any
+  lock_memory: true
+  prefault_stack_kib: 256
+
+hal:
+  force_source: emulated     # emulated | socketcan
+  cnc: sim_fanuc             # sim_fanuc | socketcan
+
+simulation:                  # the machine behind the emulated/sim_fanuc backends
+  scenario: ../sim/scenarios/daemon_demo.yaml   # relative to this file
+  seed: 1
+  repeat: true               # start the program again when it completes
+  restart_pause_s: 0.5
+
+controller:
+  type: fnn                  # fnn | fuzzy | pi | constant
+  reference_n: 750
+  period_us: 8000            # controller step (one PMC scan); multiple of loop.period_us
+  checkpoint_period_s: 1.0   # healthy learning this long -> "last good model"
+  fnn:
+    tnorm: min               # min | product
+    error_range_n: 300
+    error_rate_range_n_per_s: 20000
+    output_gain_pct: 0.5
+    feedback_error_gain_pct_per_n: 0.015
+    learning:
+      cost: quadratic        # quadratic | quartic
+      rate_mode: optimal     # optimal | fixed
+      eta_wa: 0.0001
+      eta_centre: 0.01
+      eta_sigma: 0.01
+      eta_wf: 0.001
+      step_fraction: 1.0
+      max_step_fraction: 1.5
+      eps_ebp: 0.01
+      eps_sn: 0.0001
+      forgetting: 0.995
+      initial_covariance: 10
+      min_sigma: 0.25
+      consequent_limit: 6
+  pi:
+    kp_pct_per_n: 0.01
+    ki_pct_per_n_s: 0.5
+  constant:
+    override_pct: 100
+
+supervisor:                  # Heidenhain AFC vocabulary in the comments
+  override_min_pct: 40       # FMIN
+  override_max_pct: 150      # FMAX
+  idle_override_pct: 100     # FIDL (air cut)
+  entry_override_pct: 80     # FENT
+  entry_time_s: 0.1
+  slew_up_pct_per_s: 200
+  slew_down_pct_per_s: 1000
+  cut_on_force_n: 150
+  cut_off_force_n: 75
+  cut_debounce_s: 0.004
+  overload_force_n: 1500     # OVLD
+  overload_release_force_n: 1200
+  overload_persist_s: 0.05
+  overload_reaction: feed_hold   # feed_hold | cut_only
+  breakage_spike_ratio: 2.5
+  breakage_collapse_ratio: 0.3
+  breakage_collapse_recover_ratio: 0.7
+  breakage_min_teeth: 8
+  tooth_peak_smoothing: 0.1
+  stale_timeout_s: 0.005
+  flatline_band_n: 0.05
+  flatline_time_s: 0.05
+  max_force_rate_n_per_s: 5.0e6
+  fault_hold_s: 0.02
+  fault_ramp_pct_per_s: 200
+  fault_feed_hold_s: 0.5
+  fault_recover_s: 0.05
+  diverge_cost_limit: 50
+  diverge_time_s: 0.2
+  diverge_rejects_limit: 20
+
+telemetry:
+  lcm_url: "udpm://239.255.76.67:7667?ttl=0"
+  status_channel: CNCFNN_STATUS
+  event_channel: CNCFNN_EVENT
+  model_channel: CNCFNN_MODEL
+  status_decimation: 1       # every cycle
+  model_period_s: 1.0
+  queue_capacity: 8192
+
+state:
+  directory: /var/lib/cncfnn # systemd StateDirectory; --state-dir overrides
+  model_file: model.txt
+  save_period_s: 60
+
+shutdown:                    # SIGTERM / SIGINT
+  ramp_pct_per_s: 200
+  target_pct: 0
+  feed_hold: true
+
+logging:
+  level: info                # trace | debug | info | warn | error

@@ -1,0 +1,122 @@
+#include "daemon/daemon_config.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "config/config_error.hpp"
+
+namespace cncfnn::daemon {
+namespace {
+
+std::string shipped_config() {
+  std::ifstream in(std::string(CNCFNN_SOURCE_DIR) + "/config/cncfnnd.yaml");
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string replace_once(std::string text, const std::string& from, const std::string& to) {
+  const auto pos = text.find(from);
+  EXPECT_NE(pos, std::string::npos) << "test bug: '" << from << "' not in the shipped config";
+  if (pos != std::string::npos) text.replace(pos, from.size(), to);
+  return text;
+}
+
+std::string load_error(const std::string& text) {
+  try {
+    (void)load_daemon_config_from_string(text, "cncfnnd.yaml");
+  } catch (const config::ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(DaemonConfig, ShippedExampleLoadsWithItsValues) {
+  const DaemonConfig c = load_daemon_config(std::string(CNCFNN_SOURCE_DIR) + "/config/cncfnnd.yaml");
+  EXPECT_EQ(c.loop.period_us, 1000);
+  EXPECT_EQ(c.rt.priority, 80);
+  EXPECT_EQ(c.rt.prefault_stack_bytes, 256u * 1024u);
+  EXPECT_EQ(c.hal.force_source, ForceBackend::kEmulated);
+  EXPECT_EQ(c.hal.cnc, CncBackend::kSimFanuc);
+  EXPECT_EQ(c.controller.kind, ControllerKind::kFnn);
+  EXPECT_TRUE(c.controller.fnn.learning);
+  EXPECT_DOUBLE_EQ(c.controller.fnn.period_s, 0.008);
+  EXPECT_DOUBLE_EQ(c.controller.reference_n, 750.0);
+  EXPECT_DOUBLE_EQ(c.supervisor.override_min_pct, 40.0);
+  EXPECT_EQ(c.supervisor.overload_reaction, core::OverloadReaction::kFeedHold);
+  EXPECT_EQ(c.telemetry.lcm_url, "udpm://239.255.76.67:7667?ttl=0");
+  EXPECT_TRUE(c.shutdown.feed_hold);
+  // Relative scenario paths are taken from the config file's folder.
+  EXPECT_NE(c.simulation.scenario.find(std::string(CNCFNN_SOURCE_DIR) + "/sim/"), std::string::npos)
+      << c.simulation.scenario;
+}
+
+TEST(DaemonConfig, FuzzyIsTheFnnWithoutLearning) {
+  const DaemonConfig c = load_daemon_config_from_string(
+      replace_once(shipped_config(), "type: fnn", "type: fuzzy"), "cncfnnd.yaml");
+  EXPECT_EQ(c.controller.kind, ControllerKind::kFuzzy);
+  EXPECT_FALSE(c.controller.fnn.learning);
+}
+
+struct BadCase {
+  const char* name;
+  const char* from;
+  const char* to;
+  const char* expected;  // substring of the error, with line and column
+};
+
+class BadDaemonConfig : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(BadDaemonConfig, IsRejectedNamingFileLineKeyValueAndRange) {
+  const BadCase& c = GetParam();
+  const std::string e = load_error(replace_once(shipped_config(), c.from, c.to));
+  EXPECT_NE(e.find(c.expected), std::string::npos) << "error was:\n" << e;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    AllKinds, BadDaemonConfig,
+    ::testing::Values(
+        BadCase{"out_of_range", "period_us: 1000", "period_us: 50",
+                "cncfnnd.yaml:5:14: loop.period_us = 50: must be in [100, 1e+05]"},
+        BadCase{"unknown_key", "  priority: 80", "  priority: 80\n  priorty: 80",
+                "cncfnnd.yaml:11:3: rt.priorty: unknown key"},
+        BadCase{"missing_key", "  lock_memory: true\n", "",
+                "rt.lock_memory: missing required key (true or false)"},
+        BadCase{"wrong_type_number", "priority: 80", "priority: high",
+                "cncfnnd.yaml:10:13: rt.priority = high: must be an integer in [1, 99]"},
+        BadCase{"wrong_type_bool", "required: false", "required: 0",
+                "rt.required = 0: must be true or false"},
+        BadCase{"bad_enum", "type: fnn", "type: fzzy",
+                "controller.type = fzzy: must be one of {fnn, fuzzy, pi, constant}"},
+        BadCase{"bad_backend", "force_source: emulated", "force_source: kistler",
+                "hal.force_source = kistler: must be one of {emulated, socketcan}"},
+        BadCase{"missing_section", "shutdown:", "shutdwn:", "shutdown: missing required key"},
+        BadCase{"fmin_above_fmax", "override_min_pct: 40", "override_min_pct: 160",
+                "supervisor.override_min_pct = 160: must not exceed override_max_pct (150)"},
+        BadCase{"hysteresis_inverted", "cut_off_force_n: 75", "cut_off_force_n: 300",
+                "supervisor.cut_off_force_n = 300: must be below cut_on_force_n (150)"},
+        BadCase{"controller_period_not_multiple", "period_us: 8000", "period_us: 8500",
+                "controller.period_us = 8500: must be a multiple of loop.period_us (1000)"},
+        BadCase{"open_interval", "forgetting: 0.995", "forgetting: 0",
+                "controller.fnn.learning.forgetting = 0: must be in (0, 1]"},
+        BadCase{"model_file_path", "model_file: model.txt", "model_file: ../x.txt",
+                "state.model_file = ../x.txt: must be a file name, not a path"},
+        BadCase{"required_rt_without_rt", "enabled: true", "enabled: false\n  required_x: 1",
+                "rt.required_x: unknown key"},
+        BadCase{"duplicate_key", "  priority: 80", "  priority: 80\n  priority: 81", "duplicate key"}),
+    [](const auto& info) { return std::string(info.param.name); });
+
+TEST(DaemonConfig, EveryProblemIsReportedAtOnce) {
+  std::string text = shipped_config();
+  text = replace_once(text, "period_us: 1000", "period_us: 50");
+  text = replace_once(text, "priority: 80", "priority: 0");
+  text = replace_once(text, "override_max_pct: 150", "override_max_pct: 999");
+  const std::string e = load_error(text);
+  EXPECT_NE(e.find("3 problems"), std::string::npos) << e;
+}
+
+}  // namespace
+}  // namespace cncfnn::daemon
