@@ -1,0 +1,122 @@
+#include "hal/emulated_force_source.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace cncfnn::hal {
+
+namespace {
+
+constexpr std::uint16_t kCodeMax = 4095;
+constexpr std::uint32_t bit(InjectedFault f) { return 1u << static_cast<unsigned>(f); }
+
+}  // namespace
+
+EmulatedForceSource::EmulatedForceSource(EmbeddedMachine& machine, const EmulatedForceConfig& config)
+    : machine_(machine), config_(config) {}
+
+void EmulatedForceSource::configure() {
+  if (config_.fault_count > kMaxFaultWindows) throw std::invalid_argument("emulated: too many fault windows");
+  const auto& adc = machine_.model().adc();
+  if (adc.range_code < 0 || adc.range_code >= static_cast<int>(kPcl818hgRangeTable.size())) {
+    throw std::invalid_argument("emulated: PCL-818HG range code " + std::to_string(adc.range_code) +
+                                " is not in 0..11");
+  }
+  const CardRange r = kPcl818hgRangeTable[static_cast<std::size_t>(adc.range_code)];
+  min_v_ = r.min_v;
+  lsb_v_ = (r.max_v - r.min_v) / 4096.0;
+  channel_ = {adc.channel_x, adc.channel_y, adc.channel_z};
+  for (auto c : channel_) {
+    if (c > 15) throw std::invalid_argument("emulated: channel " + std::to_string(c) + " is not in 0..15");
+  }
+  if (channel_[0] == channel_[1] || channel_[1] == channel_[2] || channel_[0] == channel_[2]) {
+    throw std::invalid_argument("emulated: x, y and z need three different A/D channels");
+  }
+  n_per_v_ = {machine_.model().scale_x_n_per_v(), machine_.model().scale_y_n_per_v(),
+              machine_.model().scale_z_n_per_v()};
+  configured_ = true;
+}
+
+void EmulatedForceSource::activate() {
+  if (!configured_) throw std::logic_error("emulated: activate() before configure()");
+  active_ = true;
+  first_read_ns_ = -1;
+  have_last_words_ = false;
+}
+
+void EmulatedForceSource::deactivate() noexcept { active_ = false; }
+
+std::uint32_t EmulatedForceSource::injections_at(double t_s) const noexcept {
+  std::uint32_t mask = 0;
+  for (std::size_t i = 0; i < config_.fault_count; ++i) {
+    const FaultWindow& f = config_.faults[i];
+    if (t_s >= f.start_s && t_s < f.start_s + f.duration_s) mask |= bit(f.kind);
+  }
+  return mask;
+}
+
+Status EmulatedForceSource::read(std::int64_t now_ns, ForceBlock& out) noexcept {
+  out.count = 0;
+  out.fault_flags = kSensorFaultNone;
+  out.t_ns = now_ns;
+  if (!active_) return Status::kNotActive;
+  if (first_read_ns_ < 0) first_read_ns_ = now_ns;
+  machine_.advance_to(now_ns);
+  active_injections_ = injections_at(static_cast<double>(now_ns - first_read_ns_) * 1e-9);
+
+  const auto words = machine_.model().ad_words();
+  const bool stale = (active_injections_ & bit(InjectedFault::kStale)) != 0;
+  if (!machine_.advanced() || words.size() < 3 || stale) {
+    out.fault_flags |= kSensorFaultStale;
+    return Status::kStale;
+  }
+
+  double scale = 1.0;
+  for (std::size_t i = 0; i < config_.fault_count; ++i) {
+    const FaultWindow& f = config_.faults[i];
+    if (f.kind == InjectedFault::kForceScale && (active_injections_ & bit(f.kind)) != 0) scale = f.value;
+  }
+  const std::size_t scans = words.size() / 3;
+  const std::size_t first = scans > kMaxForceSamplesPerBlock ? scans - kMaxForceSamplesPerBlock : 0;
+  for (std::size_t s = first; s < scans; ++s) {
+    std::array<double, 3> n{};
+    bool valid = true;
+    for (std::size_t k = 0; k < 3; ++k) {
+      std::uint16_t word = words[3 * s + k];
+      if ((active_injections_ & bit(InjectedFault::kFlatline)) != 0 && have_last_words_) word = last_words_[k];
+      if ((active_injections_ & bit(InjectedFault::kRail)) != 0) {
+        word = static_cast<std::uint16_t>((kCodeMax << 4) | (word & 0x0F));
+      }
+      if ((active_injections_ & bit(InjectedFault::kWrongChannel)) != 0) {
+        word = static_cast<std::uint16_t>((word & 0xFFF0) | ((word + 1) & 0x0F));
+      }
+      // The driver's decode: code in bits 15..4, multiplexer channel in 3..0.
+      const auto code = static_cast<std::uint16_t>(word >> 4);
+      const auto chan = static_cast<std::uint8_t>(word & 0x0F);
+      ++words_decoded_;
+      if (chan != channel_[k]) {
+        out.fault_flags |= kSensorFaultWrongChannel;
+        valid = false;
+        continue;
+      }
+      if (code == 0 || code == kCodeMax) out.fault_flags |= kSensorFaultRail;
+      const double volts = min_v_ + (static_cast<double>(code) + 0.5) * lsb_v_;
+      n[k] = volts * n_per_v_[k] * scale;
+      if ((active_injections_ & bit(InjectedFault::kFlatline)) == 0) last_words_[k] = words[3 * s + k];
+    }
+    if ((active_injections_ & bit(InjectedFault::kFlatline)) == 0) have_last_words_ = true;
+    if (!valid) continue;
+    if ((active_injections_ & bit(InjectedFault::kNotFinite)) != 0) n[0] = std::numeric_limits<double>::quiet_NaN();
+    if (!std::isfinite(n[0]) || !std::isfinite(n[1]) || !std::isfinite(n[2])) {
+      out.fault_flags |= kSensorFaultNotFinite;
+    }
+    out.samples[out.count++] = ForceSample{n[0], n[1], n[2]};
+  }
+  if (out.count == 0) out.fault_flags |= kSensorFaultStale;
+  if (out.fault_flags == kSensorFaultNone) return Status::kOk;
+  return out.count == 0 ? Status::kStale : Status::kFault;
+}
+
+}  // namespace cncfnn::hal

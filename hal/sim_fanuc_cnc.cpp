@@ -1,0 +1,48 @@
+#include "hal/sim_fanuc_cnc.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "sim/fanuc_cnc.hpp"
+
+namespace cncfnn::hal {
+
+void SimFanucCnc::configure() { configured_ = true; }
+
+void SimFanucCnc::activate() {
+  if (!configured_) throw std::logic_error("sim_fanuc: activate() before configure()");
+  active_ = true;
+}
+
+void SimFanucCnc::deactivate() noexcept {
+  if (!active_) return;
+  active_ = false;
+  const int panel_pct = machine_.model().config().cnc.initial_override_pct;
+  last_g012_ = sim::FanucCnc::g012_from_percent(panel_pct);
+  machine_.model().cnc().write_g012(last_g012_);
+}
+
+Status SimFanucCnc::write(std::int64_t now_ns, const OverrideCommand& cmd) noexcept {
+  if (!active_) return Status::kNotActive;
+  machine_.advance_to(now_ns);
+  const int pct = std::clamp(cmd.override_pct, 0, 254);
+  last_g012_ = static_cast<std::uint8_t>(255 - pct);  // negative logic, as on the PMC
+  machine_.model().cnc().write_g012(last_g012_);
+  machine_.model().cnc().request_feed_hold(cmd.feed_hold);
+  return Status::kOk;
+}
+
+Status SimFanucCnc::read(std::int64_t now_ns, CncState& out) noexcept {
+  if (!active_) return Status::kNotActive;
+  machine_.advance_to(now_ns);
+  const sim::FanucCnc& cnc = machine_.model().cnc();
+  out.applied_override_pct = cnc.applied_override_pct();
+  out.programmed_feed_mm_per_min = cnc.programmed_feed_mm_per_min();
+  out.actual_feed_mm_per_min = cnc.actual_feed_mm_per_min();
+  out.feed_hold = cnc.feed_hold();
+  out.cycle_running = cnc.cycle_running();
+  out.t_ns = now_ns;
+  return Status::kOk;
+}
+
+}  // namespace cncfnn::hal

@@ -1,0 +1,186 @@
+#include "hal/emulated_force_source.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "sim/pcl818hg.hpp"
+#include "tests/hal/hal_test_machine.hpp"
+
+namespace cncfnn::hal {
+namespace {
+
+using test::kMs;
+using test::kT0;
+
+struct Rig {
+  explicit Rig(EmulatedForceConfig cfg = {}, EmbeddedMachineConfig mc = test::steady_slot_machine())
+      : machine(mc), source(machine, cfg) {
+    source.configure();
+    source.activate();
+    (void)source.read(now, block);  // the first read anchors the machine's clock: no samples yet
+  }
+  EmbeddedMachine machine;
+  EmulatedForceSource source;
+  ForceBlock block;
+  std::int64_t now = kT0;
+  Status step() {
+    now += kMs;
+    return source.read(now, block);
+  }
+};
+
+TEST(EmulatedForceSource, DecodesEveryWordLikeTheSimulatorsOwnDecoder) {
+  Rig rig;
+  for (int i = 0; i < 2000; ++i) {  // 2 s: well into the cut
+    ASSERT_EQ(rig.step(), Status::kOk);
+    const auto words = rig.machine.model().ad_words();
+    ASSERT_EQ(rig.block.count, words.size() / 3);
+    for (std::size_t s = 0; s < rig.block.count; ++s) {
+      const auto x = sim::decode_ad_word(words[3 * s]);
+      const auto y = sim::decode_ad_word(words[3 * s + 1]);
+      ASSERT_EQ(x.channel, 0);
+      ASSERT_EQ(y.channel, 1);
+      const double fx = sim::ad_volts(x.code, rig.machine.model().ad_range()) * rig.machine.model().scale_x_n_per_v();
+      const double fy = sim::ad_volts(y.code, rig.machine.model().ad_range()) * rig.machine.model().scale_y_n_per_v();
+      ASSERT_DOUBLE_EQ(rig.block.samples[s].fx_n, fx);
+      ASSERT_DOUBLE_EQ(rig.block.samples[s].fy_n, fy);
+    }
+  }
+}
+
+TEST(EmulatedForceSource, ForceInTheCutMatchesTheMachinesGroundTruth) {
+  Rig rig;
+  for (int i = 0; i < 3000; ++i) (void)rig.step();
+  double sum_dec = 0.0;
+  double sum_true = 0.0;
+  int n = 0;
+  for (int i = 0; i < 500; ++i) {
+    ASSERT_EQ(rig.step(), Status::kOk);
+    for (std::size_t s = 0; s < rig.block.count; ++s) {
+      sum_dec += std::hypot(rig.block.samples[s].fx_n, rig.block.samples[s].fy_n);
+      ++n;
+    }
+    const auto& f = rig.machine.model().truth().force;
+    sum_true += std::hypot(f.fx_n, f.fy_n) * static_cast<double>(rig.block.count);
+  }
+  const double mean_dec = sum_dec / n;
+  const double mean_true = sum_true / n;
+  EXPECT_GT(mean_true, 200.0);  // really cutting
+  EXPECT_NEAR(mean_dec, mean_true, 0.05 * mean_true);
+}
+
+TEST(EmulatedForceSource, AirCutReadsNoiseAroundZero) {
+  Rig rig;
+  ASSERT_EQ(rig.step(), Status::kOk);  // at x = -5 mm: air
+  double max_abs = 0.0;
+  for (std::size_t s = 0; s < rig.block.count; ++s) max_abs = std::max(max_abs, std::abs(rig.block.samples[s].fx_n));
+  EXPECT_LT(max_abs, 20.0);
+  EXPECT_EQ(rig.block.count, 20u);  // 20 kS/s scans over 1 ms
+}
+
+TEST(EmulatedForceSource, FirstReadAnchorsTheClockAndHasNoSamples) {
+  EmbeddedMachine m(test::steady_slot_machine());
+  EmulatedForceSource s(m, {});
+  s.configure();
+  s.activate();
+  ForceBlock b;
+  EXPECT_EQ(s.read(kT0, b), Status::kStale);
+  EXPECT_EQ(b.count, 0u);
+  EXPECT_EQ(s.read(kT0 + kMs, b), Status::kOk);
+  EXPECT_EQ(b.count, 20u);
+}
+
+TEST(EmulatedForceSource, AdvancesTheMachineOnTheDaemonsClock) {
+  Rig rig;
+  for (int i = 0; i < 250; ++i) (void)rig.step();
+  EXPECT_EQ(rig.machine.model().t_ns(), 250 * kMs);
+  const Status again = rig.source.read(rig.now, rig.block);  // same time: nothing new
+  EXPECT_EQ(again, Status::kStale);
+  EXPECT_NE(rig.block.fault_flags & kSensorFaultStale, 0u);
+}
+
+EmulatedForceConfig one_fault(InjectedFault kind, double value = 1.0) {
+  EmulatedForceConfig c;
+  c.faults[0] = FaultWindow{kind, 0.5, 0.2, value};
+  c.fault_count = 1;
+  return c;
+}
+
+struct InjectionCase {
+  const char* name;
+  InjectedFault kind;
+  Status status;
+  std::uint32_t flag;
+};
+
+class FaultInjection : public ::testing::TestWithParam<InjectionCase> {};
+
+TEST_P(FaultInjection, RaisesTheDriverFlagOnlyInsideItsWindow) {
+  const auto& c = GetParam();
+  Rig rig(one_fault(c.kind));
+  for (int i = 0; i < 499; ++i) ASSERT_EQ(rig.step(), Status::kOk) << i;
+  (void)rig.step();
+  for (int i = 0; i < 199; ++i) {
+    ASSERT_EQ(rig.step(), c.status) << c.name << " at " << i;
+    ASSERT_NE(rig.block.fault_flags & c.flag, 0u) << c.name;
+  }
+  (void)rig.step();
+  (void)rig.step();
+  EXPECT_EQ(rig.step(), Status::kOk) << c.name;
+  EXPECT_EQ(rig.block.fault_flags, 0u);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Kinds, FaultInjection,
+    ::testing::Values(InjectionCase{"stale", InjectedFault::kStale, Status::kStale, kSensorFaultStale},
+                      InjectionCase{"rail", InjectedFault::kRail, Status::kFault, kSensorFaultRail},
+                      InjectionCase{"wrong_channel", InjectedFault::kWrongChannel, Status::kStale,
+                                    kSensorFaultWrongChannel},
+                      InjectionCase{"nan", InjectedFault::kNotFinite, Status::kFault, kSensorFaultNotFinite}),
+    [](const auto& info) { return std::string(info.param.name); });
+
+TEST(EmulatedForceSource, FlatlineRepeatsTheLastGoodScan) {
+  Rig rig(one_fault(InjectedFault::kFlatline));
+  for (int i = 0; i < 510; ++i) (void)rig.step();
+  ASSERT_EQ(rig.step(), Status::kOk);  // the driver cannot tell; the supervisor can
+  const ForceSample first = rig.block.samples[0];
+  for (std::size_t s = 1; s < rig.block.count; ++s) {
+    EXPECT_EQ(rig.block.samples[s].fx_n, first.fx_n);
+    EXPECT_EQ(rig.block.samples[s].fy_n, first.fy_n);
+  }
+}
+
+TEST(EmulatedForceSource, ForceScaleMultipliesTheDecodedForce) {
+  Rig plain;
+  Rig scaled(one_fault(InjectedFault::kForceScale, 3.0));
+  for (int i = 0; i < 600; ++i) {
+    (void)plain.step();
+    (void)scaled.step();
+  }
+  ASSERT_EQ(plain.block.count, scaled.block.count);
+  EXPECT_DOUBLE_EQ(scaled.block.samples[3].fx_n, 3.0 * plain.block.samples[3].fx_n);
+}
+
+TEST(EmulatedForceSource, RejectsBadCardSettingsAtConfigure) {
+  auto mc = test::steady_slot_machine();
+  mc.machine.adc.channel_y = mc.machine.adc.channel_x;
+  EmbeddedMachine m(mc);
+  EmulatedForceSource s(m, {});
+  EXPECT_THROW(s.configure(), std::invalid_argument);
+}
+
+TEST(EmulatedForceSource, ReadOutsideTheActiveStateReportsNotActive) {
+  EmbeddedMachine m(test::steady_slot_machine());
+  EmulatedForceSource s(m, {});
+  s.configure();
+  ForceBlock b;
+  EXPECT_EQ(s.read(kT0, b), Status::kNotActive);
+  s.activate();
+  s.deactivate();
+  EXPECT_EQ(s.read(kT0, b), Status::kNotActive);
+}
+
+}  // namespace
+}  // namespace cncfnn::hal
