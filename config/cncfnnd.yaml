@@ -21,6 +21,15 @@ simulation:                  # the machine behind the emulated/sim_fanuc backend
   seed: 1
   repeat: true               # start the program again when it completes
   restart_pause_s: 0.5
+  faults: []                 # injected sensor faults of the emulated backend, e.g.
+  #  - {kind: stale, start_s: 10, duration_s: 1, value: 0}
+  #    kinds: stale | flatline | rail | wrong_channel | nan | force_scale (value = factor)
+
+conditioning:                # raw samples -> controlled force
+  mode: tooth_peak           # tooth_peak | tooth_mean | lowpass
+  spindle_rpm: 1200          # with teeth: the tooth period; must match the machine
+  teeth: 2
+  lowpass_cutoff_hz: 10      # lowpass only
 
 controller:
   type: fnn                  # fnn | fuzzy | pi | constant

@@ -40,6 +40,29 @@ void read_simulation(ConfigNode n, SimulationConfig& c, const std::string& confi
   c.seed = n.get<std::uint64_t>("seed", 0, 4'294'967'295.0);
   c.repeat = n.get<bool>("repeat");
   c.restart_pause_s = n.get<double>("restart_pause_s", 0.0, 60.0);
+  auto faults = n.children("faults", 0, hal::kMaxFaultWindows);
+  c.injection.fault_count = faults.size();
+  for (std::size_t i = 0; i < faults.size(); ++i) {
+    hal::FaultWindow& f = c.injection.faults[i];
+    f.kind = faults[i].get_enum<hal::InjectedFault>("kind", {{"stale", hal::InjectedFault::kStale},
+                                                             {"flatline", hal::InjectedFault::kFlatline},
+                                                             {"rail", hal::InjectedFault::kRail},
+                                                             {"wrong_channel", hal::InjectedFault::kWrongChannel},
+                                                             {"nan", hal::InjectedFault::kNotFinite},
+                                                             {"force_scale", hal::InjectedFault::kForceScale}});
+    f.start_s = faults[i].get<double>("start_s", 0.0, 1e6);
+    f.duration_s = faults[i].get<double>("duration_s", Range::open_closed(0.0, 1e6));
+    f.value = faults[i].get<double>("value", 0.0, 1000.0);
+  }
+}
+
+void read_conditioning(ConfigNode n, ConditioningConfig& c) {
+  c.mode = n.get_enum<core::ConditioningMode>("mode", {{"tooth_peak", core::ConditioningMode::kToothPeak},
+                                                      {"tooth_mean", core::ConditioningMode::kToothMean},
+                                                      {"lowpass", core::ConditioningMode::kLowPass}});
+  c.spindle_rpm = n.get<double>("spindle_rpm", Range::open_closed(0.0, 100'000.0));
+  c.teeth = n.get<int>("teeth", 1, 64);
+  c.lowpass_cutoff_hz = n.get<double>("lowpass_cutoff_hz", Range::open_closed(0.0, 10'000.0));
 }
 
 void read_learning(ConfigNode n, core::CombinedLearningConfig& c) {
@@ -183,6 +206,7 @@ DaemonConfig read_all(config::YamlReader& reader) {
   read_rt(root.child("rt"), c.rt);
   read_hal(root.child("hal"), c.hal);
   read_simulation(root.child("simulation"), c.simulation, c.source_file);
+  read_conditioning(root.child("conditioning"), c.conditioning);
   read_controller(root.child("controller"), c.controller);
   read_supervisor(root.child("supervisor"), c.supervisor);
   read_telemetry(root.child("telemetry"), c.telemetry);

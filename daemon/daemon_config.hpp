@@ -8,8 +8,10 @@
 #include <string>
 
 #include "core/fnn_feed_controller.hpp"
+#include "core/force_conditioner.hpp"
 #include "core/safety_supervisor.hpp"
 #include "daemon/rt_setup.hpp"
+#include "hal/emulated_force_source.hpp"
 
 namespace cncfnn::daemon {
 
@@ -34,6 +36,15 @@ struct SimulationConfig {
   std::uint64_t seed = 1;
   bool repeat = true;          ///< start the program again when it completes
   double restart_pause_s = 0.5;
+  hal::EmulatedForceConfig injection;  ///< timed sensor faults of the emulated backend
+};
+
+/// How the raw samples become the controlled force (core/force_conditioner.hpp).
+struct ConditioningConfig {
+  core::ConditioningMode mode = core::ConditioningMode::kToothPeak;
+  double spindle_rpm = 1200.0;  ///< with teeth: the tooth period (must match the machine)
+  int teeth = 2;
+  double lowpass_cutoff_hz = 10.0;
 };
 
 struct PiConfig {
@@ -84,6 +95,7 @@ struct DaemonConfig {
   RtSettings rt;
   HalConfig hal;
   SimulationConfig simulation;
+  ConditioningConfig conditioning;
   ControllerConfig controller;
   core::SafetySupervisorConfig supervisor;
   TelemetryConfig telemetry;

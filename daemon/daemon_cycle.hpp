@@ -1,0 +1,92 @@
+#pragma once
+// The real-time work of one loop period, in this order:
+//   CNC read -> force read -> condition -> supervise (assess) -> controller
+//   step (at its own period, with online learning) -> supervise (command:
+//   clamp, slew, 1 %) -> shutdown ramp if stopping -> CNC write ->
+//   telemetry and event records into lock-free queues -> model snapshot.
+// Everything is sized at construction; run_cycle() allocates nothing, takes
+// no lock, does no I/O and does not throw.
+
+#include <cstdint>
+
+#include "core/feed_controller.hpp"
+#include "core/fnn_feed_controller.hpp"
+#include "core/force_conditioner.hpp"
+#include "core/safety_supervisor.hpp"
+#include "daemon/daemon_config.hpp"
+#include "daemon/model_mailbox.hpp"
+#include "daemon/rt_loop.hpp"
+#include "daemon/spsc_channel.hpp"
+#include "daemon/telemetry_record.hpp"
+#include "hal/cnc_interface.hpp"
+#include "hal/force_source.hpp"
+
+namespace cncfnn::daemon {
+
+struct CycleWiring {
+  hal::ForceSource& force;
+  hal::CncInterface& cnc;
+  core::FeedController& controller;
+  core::FnnFeedController* fnn;  ///< same object as `controller` when it is an FNN, else null
+  SpscChannel<TelemetryRecord>& telemetry;
+  SpscChannel<EventRecord>& events;
+  ModelMailbox* mailbox;         ///< null when the controller has no model
+};
+
+/// Real-time counters the service thread may read at any time.
+struct CycleCounters {
+  std::atomic<std::uint64_t> reverts{0};
+  std::atomic<std::uint64_t> checkpoints{0};
+  std::atomic<std::uint64_t> controller_steps{0};
+  std::atomic<bool> safe{false};  ///< shutdown reached its safe state
+};
+
+class DaemonCycle final : public RtCycle {
+ public:
+  /// Throws std::invalid_argument on inconsistent settings.
+  DaemonCycle(const DaemonConfig& config, const CycleWiring& wiring);
+
+  bool run_cycle(const CycleContext& ctx) noexcept override;
+
+  [[nodiscard]] const CycleCounters& counters() const noexcept { return counters_; }
+  [[nodiscard]] const core::SafetySupervisor& supervisor() const noexcept { return supervisor_; }
+
+ private:
+  struct BlockStats {
+    double raw_newest_n = 0.0;
+    double raw_min_n = 0.0;
+    double raw_max_n = 0.0;
+  };
+  BlockStats condition(const hal::ForceBlock& block, std::int64_t now_ns) noexcept;
+  void emit_events(const core::SupervisorCommand& cmd, const CycleContext& ctx) noexcept;
+  bool shutdown_step(hal::OverrideCommand& out, const core::SupervisorCommand& cmd, double dt_s) noexcept;
+  void maybe_checkpoint(const core::SupervisorCommand& cmd, double dt_s) noexcept;
+  void maybe_snapshot(std::int64_t now_ns) noexcept;
+
+  DaemonConfig config_;
+  CycleWiring wiring_;
+  core::ForceConditioner conditioner_;
+  core::ForceConditioner tooth_peaks_;  // always per-tooth peaks, for breakage detection
+  core::SafetySupervisor supervisor_;
+  CycleCounters counters_;
+
+  hal::ForceBlock block_{};
+  hal::CncState cnc_state_{};
+  core::FeedControlOutput held_out_{};
+  std::int64_t last_block_ns_ = -1;
+  std::uint64_t last_tooth_updates_ = 0;
+  double controller_period_s_;
+  double controller_due_s_ = 0.0;
+  double healthy_s_ = 0.0;
+  std::int64_t snapshot_period_ns_;
+  std::int64_t next_snapshot_ns_ = 0;
+  // Shutdown.
+  bool stopping_ = false;
+  double stop_override_pct_ = 0.0;
+  double stop_hold_s_ = 0.0;
+};
+
+/// Maps HAL fault bits to the supervisor's sensor causes.
+[[nodiscard]] std::uint32_t sensor_causes_from_hal(std::uint32_t hal_flags) noexcept;
+
+}  // namespace cncfnn::daemon
