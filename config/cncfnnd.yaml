@@ -17,7 +17,7 @@ hal:
   cnc: sim_fanuc             # sim_fanuc | socketcan
 
 simulation:                  # the machine behind the emulated/sim_fanuc backends
-  scenario: ../sim/scenarios/daemon_demo.yaml   # relative to this file
+  scenario: default          # "default": the paper's set-up (sim::default_scenario); or a scenario file, relative to this file
   seed: 1
   repeat: true               # start the program again when it completes
   restart_pause_s: 0.5

@@ -321,7 +321,9 @@ void SafetySupervisor::update_divergence(const FeedControlOutput& ctrl) noexcept
     cost_high_s_ = ctrl.cost > cfg_.diverge_cost_limit ? cost_high_s_ + in_.dt_s : 0.0;
     if (cost_high_s_ >= cfg_.diverge_time_s) diverged = true;
     reject_window_s_ += in_.dt_s;
-    if ((ctrl.flags & (kControllerFlagUpdateRejected | kControllerFlagParamClamped)) != 0) {
+    // Only rejected (NaN/inf) updates count: the parameter guards acting
+    // (kControllerFlagParamClamped) are the learner keeping itself in bounds.
+    if ((ctrl.flags & kControllerFlagUpdateRejected) != 0) {
       ++rejects_in_window_;
     }
     if (rejects_in_window_ >= cfg_.diverge_rejects_limit) diverged = true;

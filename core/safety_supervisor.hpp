@@ -120,7 +120,7 @@ struct SafetySupervisorConfig {
   // Learning divergence.
   double diverge_cost_limit = 50.0;  ///< E above this for diverge_time_s while learning
   double diverge_time_s = 0.2;
-  std::uint32_t diverge_rejects_limit = 20;  ///< rejected/clamped updates within diverge_time_s
+  std::uint32_t diverge_rejects_limit = 20;  ///< rejected (NaN/inf) updates within diverge_time_s
 };
 
 /// What the loop knows before the controller step.

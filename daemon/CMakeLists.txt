@@ -59,3 +59,13 @@ add_library(cncfnn_daemon_cycle STATIC daemon_cycle.cpp)
 target_include_directories(cncfnn_daemon_cycle PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cncfnn_daemon_cycle PUBLIC cncfnn_daemon_rt cncfnn_daemon_config cncfnn_hal cncfnn_core)
 cncfnn_set_warnings(cncfnn_daemon_cycle)
+
+# The daemon: wiring, service loop, persistence; and the executable.
+add_library(cncfnn_daemon STATIC daemon_app.cpp model_persistence.cpp)
+target_include_directories(cncfnn_daemon PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(cncfnn_daemon PUBLIC cncfnn_daemon_cycle cncfnn_daemon_service cncfnn_model_store cncfnn_sim)
+cncfnn_set_warnings(cncfnn_daemon)
+
+add_executable(cncfnnd main.cpp)
+target_link_libraries(cncfnnd PRIVATE cncfnn_daemon CLI11::CLI11)
+cncfnn_set_warnings(cncfnnd)

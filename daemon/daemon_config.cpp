@@ -34,7 +34,7 @@ void read_hal(ConfigNode n, HalConfig& c) {
 
 void read_simulation(ConfigNode n, SimulationConfig& c, const std::string& config_file) {
   c.scenario = n.get<std::string>("scenario");
-  if (!c.scenario.empty() && std::filesystem::path(c.scenario).is_relative()) {
+  if (c.scenario != "default" && std::filesystem::path(c.scenario).is_relative()) {
     c.scenario = (std::filesystem::path(config_file).parent_path() / c.scenario).lexically_normal().string();
   }
   c.seed = n.get<std::uint64_t>("seed", 0, 4'294'967'295.0);

@@ -26,7 +26,6 @@ EmbeddedMachine::~EmbeddedMachine() {
 bool EmbeddedMachine::cycle_running() const noexcept { return current_->cnc().cycle_running(); }
 
 void EmbeddedMachine::advance_to(std::int64_t now_ns) noexcept {
-  advanced_ = false;
   if (!anchored_) {
     anchor_ns_ = now_ns - current_->t_ns();
     anchored_ = true;
@@ -56,7 +55,7 @@ void EmbeddedMachine::advance_to(std::int64_t now_ns) noexcept {
     gap -= chunk;
   }
   current_->advance(gap);
-  advanced_ = true;
+  ++generation_;
 }
 
 void EmbeddedMachine::service() {

@@ -36,8 +36,9 @@ class EmbeddedMachine {
   /// no-ops; a long gap is advanced in max_advance_s chunks (the A/D words of
   /// all but the last chunk are lost, as in an overflowing card FIFO).
   void advance_to(std::int64_t now_ns) noexcept;
-  /// True if the last advance_to() moved the machine (so its A/D words are new).
-  [[nodiscard]] bool advanced() const noexcept { return advanced_; }
+  /// Counts the advances that moved the machine; the A/D words belong to the
+  /// latest one, so a reader that saw this value before has nothing new.
+  [[nodiscard]] std::uint64_t generation() const noexcept { return generation_; }
 
   [[nodiscard]] sim::MachineModel& model() noexcept { return *current_; }
   [[nodiscard]] const sim::MachineModel& model() const noexcept { return *current_; }
@@ -60,7 +61,7 @@ class EmbeddedMachine {
   std::int64_t anchor_ns_ = 0;      // daemon time of the current machine's t = 0
   bool anchored_ = false;
   std::int64_t ended_at_ns_ = -1;   // daemon time the current program ended
-  bool advanced_ = false;
+  std::uint64_t generation_ = 0;
 };
 
 }  // namespace cncfnn::hal

@@ -44,6 +44,7 @@ void EmulatedForceSource::activate() {
   active_ = true;
   first_read_ns_ = -1;
   have_last_words_ = false;
+  consumed_generation_ = machine_.generation();
 }
 
 void EmulatedForceSource::deactivate() noexcept { active_ = false; }
@@ -68,7 +69,9 @@ Status EmulatedForceSource::read(std::int64_t now_ns, ForceBlock& out) noexcept 
 
   const auto words = machine_.model().ad_words();
   const bool stale = (active_injections_ & bit(InjectedFault::kStale)) != 0;
-  if (!machine_.advanced() || words.size() < 3 || stale) {
+  const bool fresh = machine_.generation() != consumed_generation_;
+  consumed_generation_ = machine_.generation();
+  if (!fresh || words.size() < 3 || stale) {
     out.fault_flags |= kSensorFaultStale;
     return Status::kStale;
   }

@@ -86,6 +86,7 @@ class EmulatedForceSource final : public ForceSource {
   std::array<std::uint16_t, 3> last_words_{};
   bool have_last_words_ = false;
   std::int64_t first_read_ns_ = -1;
+  std::uint64_t consumed_generation_ = 0;
   std::uint32_t active_injections_ = 0;
   std::uint64_t words_decoded_ = 0;
 };

@@ -386,6 +386,14 @@ TEST(SafetySupervisor, OccasionalRejectedUpdatesDoNotRevert) {
   EXPECT_EQ(h.sup().event_count(kSupFlagLearningDiverged), 0u);
 }
 
+TEST(SafetySupervisor, ParameterGuardsActingAreNotDivergence) {
+  SupervisorHarness h;
+  h.settle_in_control(700.0, 100.0);
+  h.ctrl.flags = kControllerFlagParamClamped | kControllerFlagRateLimited;
+  h.run(5000);
+  EXPECT_EQ(h.sup().event_count(kSupFlagLearningDiverged), 0u);
+}
+
 TEST(SafetySupervisor, EachEventIsCountedOncePerRisingEdge) {
   SafetySupervisorConfig cfg;
   cfg.overload_reaction = OverloadReaction::kCutOnly;

@@ -12,3 +12,7 @@ cncfnn_add_test(test_rt_allocation
 set_target_properties(test_rt_allocation PROPERTIES ENABLE_EXPORTS ON)
 cncfnn_add_test(test_daemon_config SOURCES daemon_config_test.cpp LIBS cncfnn_daemon_config)
 target_compile_definitions(test_daemon_config PRIVATE CNCFNN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(cncfnn_lcm_dump lcm_dump_main.cpp)
+target_include_directories(cncfnn_lcm_dump PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(cncfnn_lcm_dump PRIVATE cncfnn_lcmtypes Threads::Threads)
+cncfnn_set_warnings(cncfnn_lcm_dump)

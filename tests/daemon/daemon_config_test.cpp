@@ -49,9 +49,11 @@ TEST(DaemonConfig, ShippedExampleLoadsWithItsValues) {
   EXPECT_EQ(c.supervisor.overload_reaction, core::OverloadReaction::kFeedHold);
   EXPECT_EQ(c.telemetry.lcm_url, "udpm://239.255.76.67:7667?ttl=0");
   EXPECT_TRUE(c.shutdown.feed_hold);
+  EXPECT_EQ(c.simulation.scenario, "default");
   // Relative scenario paths are taken from the config file's folder.
-  EXPECT_NE(c.simulation.scenario.find(std::string(CNCFNN_SOURCE_DIR) + "/sim/"), std::string::npos)
-      << c.simulation.scenario;
+  const DaemonConfig r = load_daemon_config_from_string(
+      replace_once(shipped_config(), "scenario: default", "scenario: ../scenarios/x.yaml"), "/etc/cncfnn/cncfnnd.yaml");
+  EXPECT_EQ(r.simulation.scenario, "/etc/scenarios/x.yaml");
 }
 
 TEST(DaemonConfig, FuzzyIsTheFnnWithoutLearning) {

@@ -1,0 +1,43 @@
+// cncfnnd: hard-real-time adaptive feed-rate control daemon.
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+
+#include "config/config_error.hpp"
+#include "daemon/daemon_app.hpp"
+#include "daemon/daemon_config.hpp"
+
+int main(int argc, char** argv) {
+  using namespace cncfnn::daemon;
+  block_termination_signals();
+
+  CLI::App app{"cncfnnd: adaptive feed-rate control (Zhou FNN) with a hard-real-time loop"};
+  std::string config_path;
+  DaemonOptions options;
+  bool check_only = false;
+  app.add_option("-c,--config", config_path, "configuration file (YAML)")->required()->check(CLI::ExistingFile);
+  app.add_option("--state-dir", options.state_dir, "directory of the persisted model (overrides state.directory)");
+  app.add_option("--run-for-s", options.run_for_s, "stop by itself after this many seconds, as on SIGTERM")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--latency-report", options.latency_report, "write the wake-up latency summary to this file");
+  app.add_flag("--check-config", check_only, "validate the configuration and exit");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : kExitConfig;
+  }
+
+  DaemonConfig config;
+  try {
+    config = load_daemon_config(config_path);
+  } catch (const cncfnn::config::ConfigError& e) {
+    std::cerr << "cncfnnd: invalid configuration: " << e.what() << "\n";
+    return kExitConfig;
+  }
+  if (check_only) {
+    std::cout << "cncfnnd: " << config_path << " is valid\n";
+    return kExitOk;
+  }
+  return run_daemon(config, options);
+}

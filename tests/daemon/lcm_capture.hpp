@@ -1,0 +1,82 @@
+#pragma once
+// Test-side LCM subscriber: collects the daemon's status, event and model
+// messages in memory from a background thread.
+
+#include <lcm/lcm-cpp.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "cncfnn_lcm/event_t.hpp"
+#include "cncfnn_lcm/model_t.hpp"
+#include "cncfnn_lcm/status_t.hpp"
+
+namespace cncfnn::test {
+
+struct TimedStatus {
+  cncfnn_lcm::status_t msg;
+  std::int64_t recv_ns;
+  int size_bytes;
+};
+
+class LcmCapture {
+ public:
+  explicit LcmCapture(const std::string& url) : lcm_(url) {
+    if (!lcm_.good()) return;
+    auto* s = lcm_.subscribe("CNCFNN_STATUS", &LcmCapture::on_status, this);
+    s->setQueueCapacity(100000);
+    lcm_.subscribe("CNCFNN_EVENT", &LcmCapture::on_event, this)->setQueueCapacity(10000);
+    lcm_.subscribe("CNCFNN_MODEL", &LcmCapture::on_model, this)->setQueueCapacity(1000);
+    thread_ = std::thread([this] {
+      while (!stop_) lcm_.handleTimeout(20);
+    });
+  }
+  ~LcmCapture() {
+    stop_ = true;
+    if (thread_.joinable()) thread_.join();
+  }
+  [[nodiscard]] bool good() { return lcm_.good(); }
+
+  std::vector<TimedStatus> status() {
+    const std::lock_guard<std::mutex> l(m_);
+    return status_;
+  }
+  std::vector<cncfnn_lcm::event_t> events() {
+    const std::lock_guard<std::mutex> l(m_);
+    return events_;
+  }
+  std::vector<cncfnn_lcm::model_t> models() {
+    const std::lock_guard<std::mutex> l(m_);
+    return models_;
+  }
+
+ private:
+  void on_status(const lcm::ReceiveBuffer* rb, const std::string&, const cncfnn_lcm::status_t* msg) {
+    const auto now = std::chrono::steady_clock::now().time_since_epoch();
+    const std::lock_guard<std::mutex> l(m_);
+    status_.push_back({*msg, std::chrono::duration_cast<std::chrono::nanoseconds>(now).count(),
+                       static_cast<int>(rb->data_size)});
+  }
+  void on_event(const lcm::ReceiveBuffer*, const std::string&, const cncfnn_lcm::event_t* msg) {
+    const std::lock_guard<std::mutex> l(m_);
+    events_.push_back(*msg);
+  }
+  void on_model(const lcm::ReceiveBuffer*, const std::string&, const cncfnn_lcm::model_t* msg) {
+    const std::lock_guard<std::mutex> l(m_);
+    models_.push_back(*msg);
+  }
+
+  lcm::LCM lcm_;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+  std::mutex m_;
+  std::vector<TimedStatus> status_;
+  std::vector<cncfnn_lcm::event_t> events_;
+  std::vector<cncfnn_lcm::model_t> models_;
+};
+
+}  // namespace cncfnn::test
