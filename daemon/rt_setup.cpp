@@ -5,6 +5,7 @@
 #include <pthread.h>
 #include <sched.h>
 #include <sys/mman.h>
+#include <sys/prctl.h>
 
 #include <cerrno>
 #include <cstring>
@@ -37,6 +38,7 @@ void apply_process_rt(const RtSettings& s, RtReport& report) {
 
 void apply_thread_rt(const RtSettings& s, RtReport& report) noexcept {
   if (!s.enabled) return;
+  prctl(PR_SET_TIMERSLACK, 1UL);  // wake-ups exactly at the deadline, not up to 50 us late
   // Messages are built here only on failure, before the loop starts.
   try {
     sched_param sp{};

@@ -16,3 +16,8 @@ add_executable(cncfnn_lcm_dump lcm_dump_main.cpp)
 target_include_directories(cncfnn_lcm_dump PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(cncfnn_lcm_dump PRIVATE cncfnn_lcmtypes Threads::Threads)
 cncfnn_set_warnings(cncfnn_lcm_dump)
+cncfnn_add_test(test_daemon_cycle_allocation
+  SOURCES daemon_cycle_alloc_test.cpp $<TARGET_OBJECTS:cncfnn_alloc_lock_counter>
+  LIBS cncfnn_daemon_cycle cncfnn_sim ${CMAKE_DL_LIBS})
+set_target_properties(test_daemon_cycle_allocation PROPERTIES ENABLE_EXPORTS ON)
+target_compile_definitions(test_daemon_cycle_allocation PRIVATE CNCFNN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

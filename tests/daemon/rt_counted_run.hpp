@@ -3,6 +3,8 @@
 // counting switched on inside the RT thread (first cycle excluded: it turns
 // counting on).
 
+#include <sys/prctl.h>
+
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -23,7 +25,10 @@ class CountingWrapper : public daemon::RtCycle {
  public:
   CountingWrapper(daemon::RtCycle& inner, std::uint64_t n) : inner_(inner), n_(n) {}
   bool run_cycle(const daemon::CycleContext& ctx) noexcept override {
-    if (ctx.cycle == 0) set_counting_on_this_thread(true);
+    if (ctx.cycle == 0) {
+      prctl(PR_SET_TIMERSLACK, 1UL);  // no 50 us default slack on each sleep
+      set_counting_on_this_thread(true);
+    }
     if (counted_ < n_) {
       daemon::CycleContext c = ctx;
       c.stopping = false;

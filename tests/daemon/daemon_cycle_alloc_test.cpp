@@ -1,0 +1,95 @@
+// The full real-time cycle (emulated PCL-818HG + simulated FANUC, tooth-peak
+// conditioning, supervisor, FNN with online learning, telemetry, events,
+// model snapshots) allocates nothing and takes no lock over 10^5 cycles,
+// counted inside the real RtLoop thread while a service thread drains the
+// queues, releases snapshots and builds spare machines concurrently.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <thread>
+
+#include "core/fnn_feed_controller.hpp"
+#include "daemon/daemon_config.hpp"
+#include "daemon/daemon_cycle.hpp"
+#include "daemon/model_mailbox.hpp"
+#include "hal/backend_factory.hpp"
+#include "sim/scenario.hpp"
+#include "tests/daemon/alloc_lock_counter.hpp"
+#include "tests/daemon/rt_counted_run.hpp"
+
+namespace cncfnn::daemon {
+namespace {
+
+// Replaces the wall clock by 1 ms steps, so 10^5 cycles are 100 s of cutting.
+class SyntheticClock : public RtCycle {
+ public:
+  explicit SyntheticClock(RtCycle& inner) : inner_(inner) {}
+  bool run_cycle(const CycleContext& ctx) noexcept override {
+    CycleContext c = ctx;
+    t_ns_ += 1'000'000;
+    c.wake.now_ns = t_ns_;
+    c.wake.deadline_ns = t_ns_;
+    c.wake.dt_ns = 1'000'000;
+    return inner_.run_cycle(c);
+  }
+
+ private:
+  RtCycle& inner_;
+  std::int64_t t_ns_ = 1'000'000'000;
+};
+
+TEST(DaemonCycleAllocation, FullCycleWithLearningAllocatesNothingAndTakesNoLockOver1e5Cycles) {
+  const DaemonConfig cfg = load_daemon_config(std::string(CNCFNN_SOURCE_DIR) + "/config/cncfnnd.yaml");
+  hal::BackendConfig b;
+  b.machine.machine = sim::default_scenario().machine;
+  b.machine.restart_pause_s = 0.2;
+  hal::Backends hw = hal::make_backends(b);
+  core::FnnFeedController fnn(cfg.controller.fnn);
+  const core::FnnModel m = fnn.model();
+  ModelMailbox mailbox(ModelSnapshot{m.params, m.learner, m.covariance.at(0), 0});
+  SpscChannel<TelemetryRecord> telemetry(8192);
+  SpscChannel<EventRecord> events(1024);
+  DaemonCycle cycle(cfg, CycleWiring{*hw.force, *hw.cnc, fnn, &fnn, telemetry, events, &mailbox});
+  hw.force->activate();
+  hw.cnc->activate();
+
+  std::atomic<bool> stop{false};
+  std::uint64_t records = 0;
+  std::uint64_t snapshots = 0;
+  std::uint64_t learning_records = 0;
+  std::thread service([&] {
+    TelemetryRecord r;
+    EventRecord e;
+    while (!stop.load()) {
+      while (telemetry.try_pop(r)) {
+        ++records;
+        learning_records += r.learning ? 1 : 0;
+      }
+      while (events.try_pop(e)) {
+      }
+      if (mailbox.try_read() != nullptr) {
+        ++snapshots;
+        mailbox.release();
+      }
+      hw.machine->service();
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+  });
+  SyntheticClock clock(cycle);
+  const auto result = test::run_counted(clock, 100'000);
+  stop = true;
+  service.join();
+
+  EXPECT_EQ(result.cycles, 100'000u);
+  EXPECT_EQ(result.allocations, 0u);
+  EXPECT_EQ(result.locks, 0u);
+  // The run really cut, learned, snapshotted and repeated the program.
+  EXPECT_GT(learning_records, 10'000u);
+  EXPECT_GT(cycle.counters().controller_steps.load(), 5'000u);
+  EXPECT_GE(snapshots, 50u);
+  EXPECT_GE(hw.machine->runs_completed(), 2u);
+  EXPECT_GT(records, 50'000u);
+}
+
+}  // namespace
+}  // namespace cncfnn::daemon
