@@ -73,13 +73,17 @@ int count(const std::vector<std::string>& msgs, const std::string& what) {
   return n;
 }
 
-// Services the watchdog like the daemon's service thread for `ms`.
-void service_for(SdNotifier& n, const RtLoop& loop, int ms) {
+// Services the watchdog like the daemon's service thread for `ms`, reading
+// the socket as systemd does (a full datagram queue would block the sender).
+std::vector<std::string> service_for(SdNotifier& n, const RtLoop& loop, FakeNotifySocket& sock, int ms) {
+  std::vector<std::string> msgs;
   const auto until = monotonic_ns() + std::int64_t{ms} * 1'000'000;
   while (monotonic_ns() < until) {
     (void)n.watchdog(loop.cycles(), monotonic_ns());
+    for (auto& m : sock.drain()) msgs.push_back(std::move(m));
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
+  return msgs;
 }
 
 TEST(SdNotifier, ReadyThenWatchdogOnlyWhileTheLoopProgresses) {
@@ -98,20 +102,17 @@ TEST(SdNotifier, ReadyThenWatchdogOnlyWhileTheLoopProgresses) {
   ASSERT_EQ(count(msgs, "READY=1"), 1);
   EXPECT_EQ(count(msgs, "STATUS=running"), 1);
 
-  service_for(n, loop, 200);
-  msgs = sock.drain();
+  msgs = service_for(n, loop, sock, 200);
   EXPECT_GE(count(msgs, "WATCHDOG=1"), 7);  // ~10 expected at 20 ms
 
   cycle.stall = true;
   std::this_thread::sleep_for(std::chrono::milliseconds(10));
   (void)sock.drain();
-  service_for(n, loop, 200);
-  msgs = sock.drain();
+  msgs = service_for(n, loop, sock, 200);
   EXPECT_LE(count(msgs, "WATCHDOG=1"), 1) << "pinged while the loop was stalled";
 
   cycle.stall = false;
-  service_for(n, loop, 100);
-  msgs = sock.drain();
+  msgs = service_for(n, loop, sock, 100);
   EXPECT_GE(count(msgs, "WATCHDOG=1"), 3);
 
   loop.request_stop();

@@ -1,0 +1,320 @@
+// cncfnnd end to end: the real executable on the embedded simulation,
+// observed over LCM from this process.
+#include <gtest/gtest.h>
+#include <sys/socket.h>
+#include <sys/un.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <random>
+#include <sstream>
+#include <string>
+
+#include "config/model_store.hpp"
+#include "core/safety_supervisor.hpp"
+#include "tests/daemon/daemon_process.hpp"
+#include "tests/daemon/lcm_capture.hpp"
+
+namespace cncfnn::test {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+std::string shipped_config() {
+  std::ifstream in(std::string(CNCFNN_SOURCE_DIR) + "/config/cncfnnd.yaml");
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string replace_once(std::string text, const std::string& from, const std::string& to) {
+  const auto pos = text.find(from);
+  EXPECT_NE(pos, std::string::npos) << "test bug: '" << from << "' not in the config";
+  if (pos != std::string::npos) text.replace(pos, from.size(), to);
+  return text;
+}
+
+void sleep_s(double s) { std::this_thread::sleep_for(std::chrono::duration<double>(s)); }
+
+class DaemonIntegration : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    // udpm needs a multicast route even on loopback (the daemon's error names this fix).
+    if (geteuid() == 0) (void)std::system("ip route replace 239.255.0.0/16 dev lo 2>/dev/null");
+  }
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() / ("cncfnnd-it-" + std::to_string(getpid()) + "-" + info->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_ / "state");
+    // A port of our own, so parallel tests do not hear each other.
+    port_ = 20000 + static_cast<int>(std::hash<std::string>{}(info->name()) % 20000);
+    url_ = "udpm://239.255.76.67:" + std::to_string(port_) + "?ttl=0";
+  }
+  void TearDown() override {
+    if (!HasFailure()) fs::remove_all(dir_);
+  }
+  /// The shipped config with this test's LCM URL and a less demanding RT setting.
+  std::string base_config() const {
+    std::string c = shipped_config();
+    c = replace_once(c, "\"udpm://239.255.76.67:7667?ttl=0\"", "\"" + url_ + "\"");
+    c = replace_once(c, "  cpu: 1", "  cpu: -1");
+    return c;
+  }
+  fs::path write_config(const std::string& text, const std::string& name = "cncfnnd.yaml") const {
+    const fs::path p = dir_ / name;
+    std::ofstream(p) << text;
+    return p;
+  }
+  std::vector<std::string> args(const fs::path& config, double run_for_s = 0.0) const {
+    std::vector<std::string> a = {"--config", config.string(), "--state-dir", (dir_ / "state").string()};
+    if (run_for_s > 0.0) {
+      a.push_back("--run-for-s");
+      a.push_back(std::to_string(run_for_s));
+    }
+    return a;
+  }
+  fs::path dir_;
+  int port_ = 0;
+  std::string url_;
+};
+
+// Mean conditioned force in control mode over records with t in [t0, t1).
+double mean_force_in_control(const std::vector<TimedStatus>& st, std::int64_t t0, std::int64_t t1) {
+  double sum = 0.0;
+  int n = 0;
+  for (const auto& s : st) {
+    if (s.msg.t_ns >= t0 && s.msg.t_ns < t1 && s.msg.mode == static_cast<int8_t>(core::SupervisorMode::kControl)) {
+      sum += s.msg.force_n;
+      ++n;
+    }
+  }
+  return n > 0 ? sum / n : -1.0;
+}
+
+TEST_F(DaemonIntegration, RegulatesPublishesAtTheLoopRateAndStopsSafelyOnSigterm) {
+  LcmCapture cap(url_);
+  ASSERT_TRUE(cap.good());
+  DaemonProcess d(args(write_config(base_config())), dir_ / "out.log");
+  ASSERT_TRUE(d.wait_for_output("backends active", 10.0)) << d.output();
+  sleep_s(12.0);  // tool enters the workpiece at about 3.8 s, then the FNN cuts and learns
+  d.signal(SIGTERM);
+  ASSERT_EQ(d.wait_exit(10.0), 0) << d.output();
+  sleep_s(0.2);
+  const auto st = cap.status();
+  ASSERT_GT(st.size(), 5000u) << d.output();
+
+  // Rate: one status per 1 ms cycle, nothing lost between processes.
+  const auto& first = st.front().msg;
+  const auto& last = st.back().msg;
+  const double span_s = static_cast<double>(last.t_ns - first.t_ns) * 1e-9;
+  EXPECT_NEAR(static_cast<double>(last.cycle - first.cycle) / span_s, 1000.0, 20.0);
+  EXPECT_GE(static_cast<double>(st.size()), 0.99 * static_cast<double>(last.cycle - first.cycle + 1));
+  // Fields.
+  bool saw_learning = false;
+  bool saw_ebp_or_sn = false;
+  std::int64_t prev_t = 0;
+  for (const auto& s : st) {
+    ASSERT_LT(s.size_bytes, 1400);
+    ASSERT_GT(s.msg.t_ns, prev_t);
+    prev_t = s.msg.t_ns;
+    EXPECT_DOUBLE_EQ(s.msg.reference_n, 750.0);
+    saw_learning |= s.msg.learning;
+    saw_ebp_or_sn |= s.msg.phase == 1 || s.msg.phase == 2;
+  }
+  EXPECT_TRUE(saw_learning);
+  EXPECT_TRUE(saw_ebp_or_sn);
+  EXPECT_EQ(st[st.size() / 2].msg.samples, 20);  // 20 kS/s scans per 1 ms block
+
+  // Regulated towards 750 N: in control, the force stays near the reference
+  // (without control the 3 mm section would cut at about 930 N).
+  const double mean = mean_force_in_control(st, first.t_ns + 6'000'000'000LL, first.t_ns + 11'000'000'000LL);
+  EXPECT_GT(mean, 750.0 * 0.8) << d.output();
+  EXPECT_LT(mean, 750.0 * 1.2) << d.output();
+
+  // Safe state: the last records show the ramp to 0 % and the feed hold.
+  EXPECT_TRUE(last.feed_hold);
+  EXPECT_EQ(last.override_cmd_pct, 0);
+
+  // Model snapshots at about 1 Hz, with the network's sizes.
+  const auto models = cap.models();
+  EXPECT_GE(models.size(), 10u);
+  ASSERT_FALSE(models.empty());
+  EXPECT_EQ(models.back().controller, "fnn");
+  EXPECT_EQ(models.back().n_rules, 49);
+  EXPECT_EQ(models.back().consequents.at(0).size(), 49u);
+
+  // The persisted model loads.
+  const core::FnnModel m = config::load_model(dir_ / "state" / "model.txt");
+  EXPECT_GT(m.learner.updates, 100u);
+
+  // Warm restart: the first snapshot (before any cutting) is the saved model.
+  LcmCapture cap2(url_);
+  DaemonProcess d2(args(dir_ / "cncfnnd.yaml", 2.0), dir_ / "out2.log");
+  EXPECT_EQ(d2.wait_exit(15.0), 0) << d2.output();
+  EXPECT_NE(d2.output().find("warm start from"), std::string::npos) << d2.output();
+  sleep_s(0.2);
+  const auto models2 = cap2.models();
+  ASSERT_FALSE(models2.empty());
+  for (int r = 0; r < 49; ++r) {
+    EXPECT_DOUBLE_EQ(models2.front().consequents.at(0).at(static_cast<std::size_t>(r)), m.params.we(0, r));
+  }
+  EXPECT_EQ(models2.front().learning_steps, static_cast<std::int64_t>(m.learner.updates));
+}
+
+TEST_F(DaemonIntegration, CorruptPersistedModelIsKeptAsideAndTheDefaultModelIsUsed) {
+  std::ofstream(dir_ / "state" / "model.txt") << "cncfnn-model 1\nshape 2 7 1 min gaussian\nwa 0.02\n";
+  DaemonProcess d(args(write_config(base_config()), 1.5), dir_ / "out.log");
+  EXPECT_EQ(d.wait_exit(15.0), 0) << d.output();
+  EXPECT_NE(d.output().find("persisted model rejected"), std::string::npos) << d.output();
+  bool aside = false;
+  for (const auto& e : fs::directory_iterator(dir_ / "state")) {
+    aside |= e.path().filename().string().rfind("model.txt.bad-", 0) == 0;
+  }
+  EXPECT_TRUE(aside);
+  EXPECT_NO_THROW((void)config::load_model(dir_ / "state" / "model.txt"));  // a fresh, valid one was saved
+}
+
+struct BadConfig {
+  const char* name;
+  const char* from;
+  const char* to;
+  const char* message;
+};
+
+TEST_F(DaemonIntegration, EveryKindOfBadConfigExitsWithCode2BeforeTouchingTheHardware) {
+  const BadConfig cases[] = {
+      {"unknown", "  priority: 80", "  priority: 80\n  priorty: 80", "cncfnnd.yaml:11:3: rt.priorty: unknown key"},
+      {"missing", "  lock_memory: true\n", "", "rt.lock_memory: missing required key"},
+      {"type", "reference_n: 750", "reference_n: high", "controller.reference_n = high: must be a number"},
+      {"range", "override_max_pct: 150", "override_max_pct: 300",
+       "supervisor.override_max_pct = 300: must be in [0, 254]"},
+      {"enum", "type: fnn", "type: neural", "controller.type = neural: must be one of {fnn, fuzzy, pi, constant}"},
+      {"syntax", "loop:", "loop: [", "cncfnnd.yaml:"},
+      {"scenario", "scenario: default", "scenario: nowhere.yaml", "nowhere.yaml: cannot open file for reading"},
+      {"tooth_period", "spindle_rpm: 1200", "spindle_rpm: 1000", "must match the simulated machine (1200 rpm"},
+  };
+  for (const auto& c : cases) {
+    const fs::path cfg = write_config(replace_once(base_config(), c.from, c.to));
+    DaemonProcess d(args(cfg), dir_ / (std::string("bad-") + c.name + ".log"));
+    EXPECT_EQ(d.wait_exit(10.0), 2) << c.name << "\n" << d.output();
+    const std::string out = d.output();
+    EXPECT_NE(out.find(c.message), std::string::npos) << c.name << "\n" << out;
+    EXPECT_EQ(out.find("backends active"), std::string::npos) << c.name;
+  }
+  DaemonProcess d(args(dir_ / "does-not-exist.yaml"), dir_ / "bad-nofile.log");
+  EXPECT_EQ(d.wait_exit(10.0), 2);
+}
+
+TEST_F(DaemonIntegration, SupervisorReactsEndToEndToStaleNanRailAndOverload) {
+  std::string cfg = base_config();
+  // Tool in the material from about 3.8 s; one fault window each, then recovery.
+  cfg = replace_once(cfg, "  faults: []",
+                     "  faults:\n"
+                     "    - {kind: stale, start_s: 5.0, duration_s: 0.3, value: 0}\n"
+                     "    - {kind: nan, start_s: 6.0, duration_s: 0.3, value: 0}\n"
+                     "    - {kind: rail, start_s: 7.0, duration_s: 0.3, value: 0}\n"
+                     "    - {kind: force_scale, start_s: 8.0, duration_s: 0.5, value: 3}");
+  LcmCapture cap(url_);
+  DaemonProcess d(args(write_config(cfg), 9.5), dir_ / "out.log");
+  ASSERT_EQ(d.wait_exit(30.0), 0) << d.output();
+  sleep_s(0.2);
+  std::map<std::string, int> kinds;
+  for (const auto& e : cap.events()) kinds[e.kind]++;
+  EXPECT_EQ(kinds["sensor_stale"], 1) << d.output();
+  EXPECT_EQ(kinds["sensor_not_finite"], 1) << d.output();
+  EXPECT_EQ(kinds["sensor_rail"], 1) << d.output();
+  EXPECT_EQ(kinds["overload"], 1) << d.output();
+  EXPECT_EQ(kinds["overload_feed_hold"], 1) << d.output();
+  EXPECT_GE(kinds["fault_recovered"], 3) << d.output();
+
+  // During each sensor fault the override never rises; overload cuts to FMIN at once.
+  const auto st = cap.status();
+  ASSERT_FALSE(st.empty());
+  int prev = -1;
+  bool in_fault = false;
+  bool overload_seen = false;
+  for (const auto& s : st) {
+    const bool fault = s.msg.mode == static_cast<int8_t>(core::SupervisorMode::kSensorFault);
+    if (fault && in_fault) {
+      ASSERT_LE(s.msg.override_cmd_pct, prev);
+    }
+    in_fault = fault;
+    prev = s.msg.override_cmd_pct;
+    if (s.msg.mode == static_cast<int8_t>(core::SupervisorMode::kOverload) && !overload_seen) {
+      overload_seen = true;
+      EXPECT_EQ(s.msg.override_cmd_pct, 40);
+    }
+    if (fault) {
+      EXPECT_FALSE(s.msg.learning);
+    }
+  }
+  EXPECT_TRUE(overload_seen);
+  EXPECT_TRUE(st.back().msg.feed_hold);  // overload persisted: latched feed hold
+}
+
+TEST_F(DaemonIntegration, KillDashNineDuringModelSavesAlwaysLeavesALoadableModel) {
+  std::string cfg = base_config();
+  cfg = replace_once(cfg, "  model_period_s: 1.0", "  model_period_s: 0.01");
+  cfg = replace_once(cfg, "  save_period_s: 60", "  save_period_s: 0.01");  // a save every snapshot
+  const fs::path config = write_config(cfg);
+  std::mt19937 rng(12345);
+  std::uniform_real_distribution<double> after(0.3, 1.2);
+  int saves_seen = 0;
+  for (int i = 0; i < 6; ++i) {
+    DaemonProcess d(args(config), dir_ / ("kill-" + std::to_string(i) + ".log"));
+    ASSERT_TRUE(d.wait_for_output("model saved", 10.0)) << d.output();
+    sleep_s(after(rng));
+    d.signal(SIGKILL);
+    ASSERT_EQ(d.wait_exit(5.0), 128 + SIGKILL);
+    std::istringstream out(d.output());
+    for (std::string line; std::getline(out, line);) saves_seen += line.find("model saved") != std::string::npos;
+    EXPECT_NO_THROW((void)config::load_model(dir_ / "state" / "model.txt")) << "after kill " << i;
+  }
+  EXPECT_GT(saves_seen, 50);
+}
+
+TEST_F(DaemonIntegration, NotifiesSystemdReadyWatchdogStatusAndStopping) {
+  const std::string sock_path = (dir_ / "notify.sock").string();
+  const int fd = socket(AF_UNIX, SOCK_DGRAM | SOCK_NONBLOCK, 0);
+  sockaddr_un addr{};
+  addr.sun_family = AF_UNIX;
+  sock_path.copy(addr.sun_path, sizeof(addr.sun_path) - 1);
+  ASSERT_EQ(bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)), 0);
+  // Read while the daemon runs, as systemd does: a unix datagram queue holds
+  // only a few messages and a full one would block the sender.
+  std::map<std::string, int> seen;
+  std::atomic<bool> done{false};
+  std::thread reader([&] {
+    char buf[1024];
+    while (!done.load()) {
+      const ssize_t n = recv(fd, buf, sizeof(buf), 0);
+      if (n <= 0) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+        continue;
+      }
+      const std::string m(buf, static_cast<std::size_t>(n));
+      for (const char* k : {"READY=1", "WATCHDOG=1", "STATUS=", "STOPPING=1"}) seen[k] += m.find(k) != std::string::npos;
+    }
+  });
+  DaemonProcess d(args(write_config(base_config()), 2.0), dir_ / "out.log",
+                  {"NOTIFY_SOCKET=" + sock_path, "WATCHDOG_USEC=200000"});
+  EXPECT_EQ(d.wait_exit(15.0), 0) << d.output();
+  sleep_s(0.1);
+  done = true;
+  reader.join();
+  close(fd);
+  EXPECT_EQ(seen["READY=1"], 1);
+  EXPECT_GE(seen["WATCHDOG=1"], 15);  // every 100 ms for 2 s
+  EXPECT_GE(seen["STATUS="], 2);
+  EXPECT_EQ(seen["STOPPING=1"], 1);
+}
+
+}  // namespace
+}  // namespace cncfnn::test
