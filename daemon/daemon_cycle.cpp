@@ -231,7 +231,7 @@ bool DaemonCycle::run_cycle(const CycleContext& ctx) noexcept {
   r.override_applied_pct = cnc_state_.applied_override_pct;
   r.feed_mm_per_min = cnc_state_.actual_feed_mm_per_min;
   r.programmed_feed_mm_per_min = cnc_state_.programmed_feed_mm_per_min;
-  r.cost = held_out_.cost;
+  r.cost = a.run_controller ? held_out_.cost : 0.0;  // E only means something while controlling
   r.wake_latency_ns = ctx.wake.latency_ns;
   r.overruns = ctx.overruns;
   r.supervisor_flags = cmd.flags;

@@ -21,7 +21,7 @@ RtLoop::~RtLoop() {
 RtReport RtLoop::start() {
   thread_ = std::thread([this] { thread_main(); });
   setup_done_.wait(false, std::memory_order_acquire);
-  if (settings_.required && !report_.complete(settings_)) {
+  if (settings_.required && !report_.thread_complete(settings_)) {
     abort_.store(true, std::memory_order_release);
     thread_.join();
     throw RtUnavailable("real time is required by the configuration (rt.required: true) but not granted: " +
@@ -40,7 +40,7 @@ void RtLoop::thread_main() noexcept {
   // granted aborts here, before any cycle touches the hardware).
   setup_done_.store(true, std::memory_order_release);
   setup_done_.notify_all();
-  if (settings_.required && !report_.complete(settings_)) {
+  if (settings_.required && !report_.thread_complete(settings_)) {
     while (!abort_.load(std::memory_order_acquire)) {
     }
     finished_.store(true, std::memory_order_release);

@@ -23,8 +23,9 @@ struct RtReport {
   bool fifo = false;
   bool pinned = false;
   std::string problems;
-  [[nodiscard]] bool complete(const RtSettings& s) const noexcept {
-    return !s.enabled || ((memory_locked || !s.lock_memory) && fifo && (pinned || s.cpu < 0));
+  /// The thread's part (FIFO, pinning) was granted; memory locking is the process's.
+  [[nodiscard]] bool thread_complete(const RtSettings& s) const noexcept {
+    return !s.enabled || (fifo && (pinned || s.cpu < 0));
   }
 };
 

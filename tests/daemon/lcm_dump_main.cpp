@@ -21,6 +21,13 @@ int main(int argc, char** argv) {
                   m.override_applied_pct, m.feed_mm_per_min, m.phase, m.cost, m.supervisor_flags, m.controller_flags);
     }
   }
+  for (std::size_t i = 0; i < st.size(); ++i) {
+    if (st[i].msg.wake_latency_ns > 2'000'000 || st[i].msg.compute_ns > 500'000) {
+      std::printf("late: index %zu cycle %lld latency %d us compute %d us mode %d\n", i,
+                  static_cast<long long>(st[i].msg.cycle), st[i].msg.wake_latency_ns / 1000,
+                  st[i].msg.compute_ns / 1000, st[i].msg.mode);
+    }
+  }
   std::printf("%zu records, size %d bytes\n", st.size(), st.empty() ? 0 : st[0].size_bytes);
   for (auto [b, n] : ctrl_bits) std::printf("controller flag bit %d: %d records\n", b, n);
   for (const auto& e : cap.events()) std::printf("event %s #%lld\n", e.kind.c_str(), static_cast<long long>(e.count));
