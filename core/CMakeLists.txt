@@ -21,3 +21,4 @@ target_sources(cncfnn_core PRIVATE
   pi_feed_controller.cpp
   constant_feed_controller.cpp
 )
+target_sources(cncfnn_core PRIVATE safety_supervisor.cpp)
