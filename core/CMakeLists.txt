@@ -22,3 +22,4 @@ target_sources(cncfnn_core PRIVATE
   constant_feed_controller.cpp
 )
 target_sources(cncfnn_core PRIVATE safety_supervisor.cpp)
+target_sources(cncfnn_core PRIVATE fnn5_membership.cpp lee_teng_network.cpp gain_phase_margin.cpp)

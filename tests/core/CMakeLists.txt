@@ -8,3 +8,6 @@ cncfnn_add_test(test_combined_learner SOURCES combined_learner_test.cpp LIBS cnc
 cncfnn_add_test(test_no_allocation SOURCES no_allocation_test.cpp ${PROJECT_SOURCE_DIR}/tests/support/allocation_counter.cpp LIBS cncfnn_core)
 cncfnn_add_test(test_fnn_feed_controller SOURCES fnn_feed_controller_test.cpp LIBS cncfnn_core)
 cncfnn_add_test(test_safety_supervisor SOURCES safety_supervisor_test.cpp LIBS cncfnn_core)
+cncfnn_add_test(test_fnn5_membership SOURCES fnn5_membership_test.cpp LIBS cncfnn_core)
+cncfnn_add_test(test_lee_teng_network SOURCES lee_teng_network_test.cpp LIBS cncfnn_core)
+cncfnn_add_test(test_gain_phase_margin SOURCES gain_phase_margin_test.cpp LIBS cncfnn_core)
