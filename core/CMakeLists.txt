@@ -6,3 +6,8 @@ add_library(cncfnn_core STATIC
 target_include_directories(cncfnn_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cncfnn_core PUBLIC Eigen3::Eigen)
 cncfnn_set_warnings(cncfnn_core)
+target_sources(cncfnn_core PRIVATE
+  riccati_lyapunov.cpp
+  consequent_membership.cpp
+  robust_neuro_fuzzy_controller.cpp
+)

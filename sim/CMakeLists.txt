@@ -1,1 +1,9 @@
 # sim targets
+add_library(cncfnn_sim_two_link_robot STATIC two_link_robot.cpp)
+target_include_directories(cncfnn_sim_two_link_robot PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(cncfnn_sim_two_link_robot PUBLIC Eigen3::Eigen)
+cncfnn_set_warnings(cncfnn_sim_two_link_robot)
+add_library(cncfnn_sim_robot_experiment STATIC robot_tracking_experiment.cpp)
+target_include_directories(cncfnn_sim_robot_experiment PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(cncfnn_sim_robot_experiment PUBLIC cncfnn_sim_two_link_robot cncfnn_core)
+cncfnn_set_warnings(cncfnn_sim_robot_experiment)
