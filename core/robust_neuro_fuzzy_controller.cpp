@@ -98,6 +98,18 @@ bool clamp_norm(Eigen::Ref<Eigen::VectorXd> block, double limit) noexcept {
   return false;
 }
 
+double one_norm(const Eigen::MatrixXd& a) noexcept {
+  double best = 0.0;
+  for (Eigen::Index j = 0; j < a.cols(); ++j) {
+    double sum = 0.0;
+    for (Eigen::Index i = 0; i < a.rows(); ++i) {
+      sum += std::abs(a(i, j));
+    }
+    best = std::max(best, sum);
+  }
+  return best;
+}
+
 }  // namespace
 
 RobustNeuroFuzzyController::RobustNeuroFuzzyController(RobustNfcConfig config)
@@ -148,6 +160,8 @@ RobustNeuroFuzzyController::RobustNeuroFuzzyController(RobustNfcConfig config)
   lu_ = Eigen::PartialPivLU<Eigen::MatrixXd>(m_);
   llt_ = Eigen::LLT<Eigen::MatrixXd>(m_);
   gram_ = Eigen::MatrixXd::Zero(m_, m_);
+  inverse_ = Eigen::MatrixXd::Zero(m_, m_);
+  identity_ = Eigen::MatrixXd::Identity(m_, m_);
   rhs_ = Eigen::VectorXd::Zero(m_);
   regressor_ = Eigen::VectorXd::Zero(weights_);
   gradient_ = Eigen::VectorXd::Zero(weights_);
@@ -210,7 +224,10 @@ void RobustNeuroFuzzyController::estimate_model(const Eigen::Ref<const Eigen::Ve
 std::uint32_t RobustNeuroFuzzyController::solve_input(Eigen::Ref<Eigen::VectorXd> u) noexcept {
   std::uint32_t flags = 0;
   lu_.compute(g_hat_);
-  const double rcond = lu_.rcond();
+  // Exact 1-norm reciprocal condition from the explicit inverse (m is small;
+  // Eigen's rcond() estimator allocates).
+  inverse_ = lu_.solve(identity_);
+  const double rcond = 1.0 / (one_norm(g_hat_) * one_norm(inverse_));
   if (std::isfinite(rcond) && rcond >= config_.min_rcond) {
     u = lu_.solve(v_);
   } else {
@@ -260,6 +277,9 @@ std::uint32_t RobustNeuroFuzzyController::project_block(Eigen::Index i, Eigen::I
   }
   auto next = candidate_.col(i).segment(offset, length);
   next = theta + dt_s * update;
+  if (!next.allFinite() || !std::isfinite(next.squaredNorm())) {
+    return flags | kControllerFlagUpdateRejected;  // the caller keeps the last good parameters
+  }
   if (clamp_norm(next, radius + config_.boundary_layer)) {
     flags |= kControllerFlagParamClamped;
   }
@@ -307,7 +327,8 @@ std::uint32_t RobustNeuroFuzzyController::adapt(const Eigen::Ref<const Eigen::Ve
     }
     candidate_vartheta_(i) = next_vt;
   }
-  if (!candidate_.allFinite() || !candidate_vartheta_.allFinite()) {
+  if ((flags & kControllerFlagUpdateRejected) != 0 || !candidate_.allFinite() ||
+      !candidate_vartheta_.allFinite()) {
     return flags | kControllerFlagUpdateRejected;  // keep the last good parameters
   }
   params_.weights = candidate_;

@@ -143,6 +143,8 @@ class RobustNeuroFuzzyController {
   Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
   Eigen::LLT<Eigen::MatrixXd> llt_;
   Eigen::MatrixXd gram_;
+  Eigen::MatrixXd inverse_;
+  Eigen::MatrixXd identity_;
   Eigen::VectorXd rhs_;
   Eigen::VectorXd regressor_;   // w
   Eigen::VectorXd gradient_;

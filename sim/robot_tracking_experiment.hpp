@@ -37,7 +37,7 @@ struct RobotExperimentConfig {
   double omega_max = 1e2;
   double vartheta_max = 1e3;
   double boundary_layer = 1.0;
-  double fit_ridge = 1e-6;
+  double fit_ridge = 1e-3;
   std::uint64_t seed = 2001;
   double record_every_s = 0.01;  ///< sampling of the recorded time series
   double torque_limit_n_m = 1e9;  ///< effectively none: the paper states no limit

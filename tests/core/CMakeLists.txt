@@ -1,1 +1,4 @@
 cncfnn_add_test(test_learning_phase SOURCES learning_phase_test.cpp LIBS cncfnn_core)
+cncfnn_add_test(test_riccati_lyapunov SOURCES riccati_lyapunov_test.cpp LIBS cncfnn_core)
+cncfnn_add_test(test_consequent_membership SOURCES consequent_membership_test.cpp LIBS cncfnn_core)
+cncfnn_add_test(test_robust_neuro_fuzzy_controller SOURCES robust_neuro_fuzzy_controller_test.cpp LIBS cncfnn_core)

@@ -1,1 +1,3 @@
 # tests for sim/
+cncfnn_add_test(test_two_link_robot SOURCES two_link_robot_test.cpp LIBS cncfnn_sim_two_link_robot)
+cncfnn_add_test(test_robot_tracking_experiment SOURCES robot_tracking_experiment_test.cpp LIBS cncfnn_sim_robot_experiment)
