@@ -1,4 +1,8 @@
-# tools targets
+find_package(CLI11 CONFIG QUIET)
+
+add_executable(fnnctl fnnctl.cpp)
+target_link_libraries(fnnctl PRIVATE cncfnn_core cncfnn_model_store)
+cncfnn_set_warnings(fnnctl)
 add_executable(cncfnn-robot cncfnn-robot.cpp)
 target_link_libraries(cncfnn-robot PRIVATE cncfnn_sim_robot_experiment)
 cncfnn_set_warnings(cncfnn-robot)
