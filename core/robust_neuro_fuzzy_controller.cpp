@@ -182,7 +182,12 @@ void RobustNeuroFuzzyController::set_parameters(const RobustNfcParameters& param
     throw std::invalid_argument("RobustNeuroFuzzyController::set_parameters: NaN or inf parameter");
   }
   params_ = parameters;
-  centres_ = parameters;
+  if (config_.fixed_ts_credit) {
+    for (Eigen::Index i = 0; i < m_; ++i) {
+      params_.weights(ts_credit_index(i), i) = 1.0;
+    }
+  }
+  centres_ = params_;
 }
 
 void RobustNeuroFuzzyController::compute_activations(
@@ -305,6 +310,9 @@ std::uint32_t RobustNeuroFuzzyController::adapt(const Eigen::Ref<const Eigen::Ve
     for (Eigen::Index j = 0; j < m_; ++j) {
       flags |= project_block(i, rules_ + j * (rules_ + 1), rules_ + 1, config_.omega_rate(i, j),
                              config_.omega_max, dt_s);
+    }
+    if (config_.fixed_ts_credit) {
+      candidate_(ts_credit_index(i), i) = 1.0;
     }
     const double vt = params_.vartheta(i);
     double next_vt = vt;
@@ -452,7 +460,14 @@ RobustNfcParameters fit_parameters_least_squares(const RobustNeuroFuzzyControlle
       for (Eigen::Index s = 0; s < k; ++s) {
         y(s) = g_samples[static_cast<std::size_t>(s)](i, j);
       }
-      out.weights.col(i).segment(rules + j * (rules + 1), rules + 1) = solve(phi_g, y);
+      if (c.fixed_ts_credit && i == j) {
+        // omega_ii^(N+1) = 1: fit the rule weights to g_ii - 1.
+        y.array() -= 1.0;
+        out.weights.col(i).segment(rules + j * (rules + 1), rules) = solve(phi_g.leftCols(rules), y);
+        out.weights(controller.ts_credit_index(i), i) = 1.0;
+      } else {
+        out.weights.col(i).segment(rules + j * (rules + 1), rules + 1) = solve(phi_g, y);
+      }
     }
   }
   if (!out.weights.allFinite()) {

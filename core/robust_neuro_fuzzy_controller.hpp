@@ -53,6 +53,10 @@ struct RobustNfcConfig {
   double boundary_layer = 1.0;           ///< epsilon_theta = epsilon_vartheta, relative to nothing (absolute)
   double min_rcond = 1e-8;               ///< below this reciprocal condition of G^ the inverse is damped
   Eigen::VectorXd input_limit;           ///< m: |u_i| <= limit (inf allowed)
+  /// Eq. (8) read literally: the credit of the always-fired rule N+1 in the
+  /// i-th rule base is 1, so omega_ii^(N+1) is held at 1 and not adapted.
+  /// false: it is one more adaptive weight (the bias of G^_ii).
+  bool fixed_ts_credit = false;
 };
 
 /// Adjustable parameters: column i of `weights` is the bold theta_i of the paper,
@@ -85,9 +89,14 @@ class RobustNeuroFuzzyController {
   [[nodiscard]] const Eigen::MatrixXd& p_matrix(Eigen::Index i) const { return p_[static_cast<std::size_t>(i)]; }
 
   /// Sets the parameters and makes them the sigma-modification centres
-  /// theta_i0, vartheta_i0. Throws std::invalid_argument on size or NaN.
+  /// theta_i0, vartheta_i0 (with fixed_ts_credit, omega_ii^(N+1) is set to 1).
+  /// Throws std::invalid_argument on size or NaN.
   void set_parameters(const RobustNfcParameters& parameters);
   [[nodiscard]] const RobustNfcParameters& parameters() const noexcept { return params_; }
+  /// Row of omega_ii^(N+1) (the TS rule's weight in G^_ii) in column i of weights.
+  [[nodiscard]] Eigen::Index ts_credit_index(Eigen::Index i) const noexcept {
+    return rules_ + i * (rules_ + 1) + rules_;
+  }
 
   /// One control period. x: state (n) ordered [y_1, .., y_1^(r_1 - 1), y_2, ..];
   /// reference: per output [y_d, .., y_d^(r_i)] (n + m values); dt_s: time to

@@ -40,6 +40,7 @@ core::RobustNfcConfig make_robot_controller_config(const RobotExperimentConfig& 
   c.vartheta_max = cfg.vartheta_max;
   c.boundary_layer = cfg.boundary_layer;
   c.input_limit = Eigen::Vector2d::Constant(cfg.torque_limit_n_m);
+  c.fixed_ts_credit = cfg.fixed_ts_credit;
   return c;
 }
 

@@ -29,7 +29,7 @@ struct RobotExperimentConfig {
   Eigen::Vector2d alpha{2000.0, 405.0};  ///< c' = qdd_d - alpha1 e - alpha2 edot; poles -5, -400
   double rho = 0.01;
   double q_diag = 10.0;           ///< Q_i = Q'_i = 10 I
-  double dead_zone = 1e-3;        ///< d0 on sqrt(sum (b^T P e)^2)
+  double dead_zone = 1e-5;        ///< d0 on sqrt(sum (b^T P e)^2)
   double sigma = 0.002;           ///< sigma_1 = sigma_2
   double tanh_width = 0.005;      ///< epsilon
   double r_vartheta = 0.025;
@@ -38,9 +38,10 @@ struct RobotExperimentConfig {
   double vartheta_max = 1e3;
   double boundary_layer = 1.0;
   double fit_ridge = 1e-3;
+  bool fixed_ts_credit = false;   ///< omega_ii^(N+1) = 1 as eq. (8) reads (see RobustNfcConfig)
   std::uint64_t seed = 2001;
   double record_every_s = 0.01;  ///< sampling of the recorded time series
-  double torque_limit_n_m = 1e9;  ///< effectively none: the paper states no limit
+  double torque_limit_n_m = 2000.0;  ///< the paper states none; about 7x the largest gravity torque
 };
 
 /// One recorded sample.

@@ -102,6 +102,7 @@ int main(int argc, char** argv) {
   app.add_option("--ridge", base.fit_ridge, "ridge of the nominal least-squares fit")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--torque-limit", base.torque_limit_n_m, "|u_i| limit, N m")->check(CLI::PositiveNumber);
+  app.add_flag("--fixed-ts-credit", base.fixed_ts_credit, "hold omega_ii^(N+1) = 1 (eq. 8 read literally)");
   app.add_flag("!--no-plots", plots, "skip gnuplot");
   CLI11_PARSE(app, argc, argv);
 
@@ -114,9 +115,10 @@ int main(int argc, char** argv) {
         {"gradient-random", RobustAdaptationLaw::kGradient, RobotInitialisation::kRandom},
         {"robust-random", RobustAdaptationLaw::kRobust, RobotInitialisation::kRandom},
     };
-    std::printf("two-link robot, %.1f s, dt %.2e s, %d RK4 substep(s), alpha = (%g, %g), rho %g, d0 %g, seed %llu\n",
+    std::printf("two-link robot, %.1f s, dt %.2e s, %d RK4 substep(s), alpha = (%g, %g), rho %g, d0 %g, torque limit %g N m, fixed TS credit %s, seed %llu\n",
                 base.duration_s, base.dt_s, base.rk4_substeps, base.alpha(0), base.alpha(1), base.rho,
-                base.dead_zone, static_cast<unsigned long long>(base.seed));
+                base.dead_zone, base.torque_limit_n_m, base.fixed_ts_credit ? "yes" : "no",
+                static_cast<unsigned long long>(base.seed));
     for (const auto law : {RobustAdaptationLaw::kGradient, RobustAdaptationLaw::kRobust}) {
       RobotExperimentConfig cfg = base;
       cfg.law = law;

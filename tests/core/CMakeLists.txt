@@ -6,4 +6,4 @@ cncfnn_add_test(test_no_allocation SOURCES no_allocation_test.cpp ${PROJECT_SOUR
 cncfnn_add_test(test_fnn_feed_controller SOURCES fnn_feed_controller_test.cpp LIBS cncfnn_core)
 cncfnn_add_test(test_riccati_lyapunov SOURCES riccati_lyapunov_test.cpp LIBS cncfnn_core)
 cncfnn_add_test(test_consequent_membership SOURCES consequent_membership_test.cpp LIBS cncfnn_core)
-cncfnn_add_test(test_robust_neuro_fuzzy_controller SOURCES robust_neuro_fuzzy_controller_test.cpp LIBS cncfnn_core)
+cncfnn_add_test(test_robust_neuro_fuzzy_controller SOURCES robust_neuro_fuzzy_controller_test.cpp ${PROJECT_SOURCE_DIR}/tests/support/allocation_counter.cpp LIBS cncfnn_core)

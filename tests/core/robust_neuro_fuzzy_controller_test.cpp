@@ -2,7 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
@@ -13,37 +12,7 @@
 #include "core/consequent_membership.hpp"
 #include "core/feed_controller.hpp"
 #include "core/riccati_lyapunov.hpp"
-
-// Allocation counter for the no-allocation-in-step test (LimitMalloc in
-// spirit). Eigen allocates with malloc, operator new ends in malloc too, so
-// interposing glibc's malloc family catches both.
-namespace {
-std::atomic<bool> g_count_allocations{false};
-std::atomic<long> g_allocations{0};
-void note_allocation() {
-  if (g_count_allocations.load(std::memory_order_relaxed)) {
-    g_allocations.fetch_add(1, std::memory_order_relaxed);
-  }
-}
-}  // namespace
-
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t n, std::size_t size);
-void* __libc_realloc(void* p, std::size_t size);
-void* malloc(std::size_t size) noexcept {
-  note_allocation();
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t n, std::size_t size) noexcept {
-  note_allocation();
-  return __libc_calloc(n, size);
-}
-void* realloc(void* p, std::size_t size) noexcept {
-  note_allocation();
-  return __libc_realloc(p, size);
-}
-}
+#include "tests/support/allocation_counter.hpp"
 
 namespace cncfnn::core {
 namespace {
@@ -342,6 +311,25 @@ TEST(RobustNfc, ProjectionKeepsEveryParameterBlockInsideItsSet) {
   }
 }
 
+TEST(RobustNfc, FixedTsCreditHoldsTheAlwaysFiredRulesWeightAtOne) {
+  auto c = small_config(RobustAdaptationLaw::kRobust);
+  c.fixed_ts_credit = true;
+  RobustNeuroFuzzyController ctl(c);
+  ctl.set_parameters(plausible_parameters(ctl, 17));  // those have 2.0 there
+  EXPECT_EQ(ctl.parameters().weights(ctl.ts_credit_index(0), 0), 1.0);
+  Eigen::VectorXd u(2);
+  Eigen::VectorXd x(3);
+  x << 0.9, -0.3, 0.4;
+  for (int k = 0; k < 100; ++k) {
+    (void)ctl.step(x, reference_at(0.01 * k), 1e-2, true, u);
+  }
+  EXPECT_EQ(ctl.parameters().weights(ctl.ts_credit_index(0), 0), 1.0);
+  EXPECT_EQ(ctl.parameters().weights(ctl.ts_credit_index(1), 1), 1.0);
+  // The off-diagonal TS weight keeps adapting.
+  const Eigen::Index n = ctl.num_rules();
+  EXPECT_NE(ctl.parameters().weights(n + (n + 1) + n, 0), 0.5);
+}
+
 TEST(RobustNfc, DeadZoneStopsAdaptation) {
   auto c = small_config(RobustAdaptationLaw::kRobust);
   c.dead_zone = 1e3;
@@ -431,14 +419,12 @@ TEST(RobustNfc, StepAllocatesNothing) {
     Eigen::VectorXd x(3);
     Eigen::VectorXd ref(5);
     x << 0.3, 0.1, -0.2;
-    g_allocations = 0;
-    g_count_allocations = true;
+    test::arm_allocation_counter();
     for (int k = 0; k < 1000; ++k) {
       ref << std::sin(1e-3 * k), std::cos(1e-3 * k), 0.0, 0.0, 0.0;
       (void)ctl.step(x, ref, 1e-3, true, u);
     }
-    g_count_allocations = false;
-    EXPECT_EQ(g_allocations.load(), 0);
+    EXPECT_EQ(test::disarm_allocation_counter(), 0u);
   }
 }
 

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+
 namespace cncfnn::sim {
 namespace {
 
@@ -51,14 +54,36 @@ TEST(RobotTrackingExperiment, ClosedLoopDoesNotDependOnTheRk4Step) {
   }
 }
 
-TEST(RobotTrackingExperiment, NominalFitReproducesTheNominalModelOnItsTrainingPoints) {
+TEST(RobotTrackingExperiment, NominalFitApproachesTheNominalModelAsTheRidgeShrinks) {
+  // 32 trajectory points, 81 (82) weights: the ridge trades fit for weight size.
+  double last_f = std::numeric_limits<double>::infinity();
+  double last_norm = 0.0;
+  for (double ridge : {1e-1, 1e-3, 1e-5}) {
+    RobotExperimentConfig c;
+    c.fit_ridge = ridge;
+    RobotExperimentResult r;
+    core::RobustNeuroFuzzyController ctl(make_robot_controller_config(c));
+    const auto p = make_robot_initial_parameters(c, ctl, &r);
+    EXPECT_LT(r.fit_rms_f, last_f) << "ridge " << ridge;
+    EXPECT_GT(p.weights.norm(), last_norm) << "ridge " << ridge;
+    last_f = r.fit_rms_f;
+    last_norm = p.weights.norm();
+    // G^0 = M^-1 (0.05-0.2) is smooth and well fitted at every ridge here.
+    EXPECT_LT(r.fit_rms_g, 0.01) << "ridge " << ridge;
+  }
+}
+
+TEST(RobotTrackingExperiment, FixedTsCreditCannotFitTheSmallDiagonalGain) {
+  // Eq. (8) read literally holds omega_ii^(N+1) = 1; the robot's g_ii is about
+  // 0.06-0.19 and the narrow rules cannot cancel the 1: the fit of G^ fails.
   RobotExperimentConfig c;
+  c.fixed_ts_credit = true;
   RobotExperimentResult r;
   core::RobustNeuroFuzzyController ctl(make_robot_controller_config(c));
-  (void)make_robot_initial_parameters(c, ctl, &r);
-  // G^0 = M^-1 is about 0.05-0.2; f^0 reaches about 15 rad/s^2.
-  EXPECT_LT(r.fit_rms_g, 0.01);
-  EXPECT_LT(r.fit_rms_f, 3.0);
+  const auto p = make_robot_initial_parameters(c, ctl, &r);
+  EXPECT_EQ(p.weights(ctl.ts_credit_index(0), 0), 1.0);
+  EXPECT_EQ(p.weights(ctl.ts_credit_index(1), 1), 1.0);
+  EXPECT_GT(r.fit_rms_g, 0.1);
 }
 
 }  // namespace
