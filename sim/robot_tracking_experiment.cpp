@@ -119,6 +119,8 @@ RobotExperimentResult run_robot_experiment(const RobotExperimentConfig& cfg) {
   const double residual_start = cfg.duration_s - kReferencePeriodS;
   Eigen::Vector2d sum_sq = Eigen::Vector2d::Zero();
   Eigen::Vector2d residual_sq = Eigen::Vector2d::Zero();
+  Eigen::Vector2d tanh_arg_sq = Eigen::Vector2d::Zero();
+  double f_lr_sum = 0.0;
   std::int64_t residual_n = 0;
   for (std::int64_t k = 0; k <= steps; ++k) {
     const double t = k * cfg.dt_s;
@@ -129,6 +131,8 @@ RobotExperimentResult run_robot_experiment(const RobotExperimentConfig& cfg) {
     sum_sq += e.cwiseAbs2();
     if (t >= residual_start - 1e-12) {
       residual_sq += e.cwiseAbs2();
+      tanh_arg_sq += (controller.weighted_error() * step.spread_basis_sum / cfg.tanh_width).cwiseAbs2();
+      f_lr_sum += step.spread_basis_sum;
       result.residual_max_rad = result.residual_max_rad.cwiseMax(e.cwiseAbs());
       ++residual_n;
     }
@@ -170,6 +174,8 @@ RobotExperimentResult run_robot_experiment(const RobotExperimentConfig& cfg) {
   result.rms_error_rad = (sum_sq / n).cwiseSqrt();
   if (residual_n > 0) {
     result.residual_rms_rad = (residual_sq / static_cast<double>(residual_n)).cwiseSqrt();
+    result.residual_tanh_arg_rms = (tanh_arg_sq / static_cast<double>(residual_n)).cwiseSqrt();
+    result.residual_spread_basis_mean = f_lr_sum / static_cast<double>(residual_n);
   }
   return result;
 }

@@ -61,6 +61,8 @@ struct RobotExperimentResult {
   Eigen::Vector2d rms_error_rad = Eigen::Vector2d::Zero();       ///< whole run
   Eigen::Vector2d residual_rms_rad = Eigen::Vector2d::Zero();    ///< last reference period (4 s)
   Eigen::Vector2d residual_max_rad = Eigen::Vector2d::Zero();    ///< max |e| in the last period
+  Eigen::Vector2d residual_tanh_arg_rms = Eigen::Vector2d::Zero();  ///< b^T P e f_LR / eps, last period
+  double residual_spread_basis_mean = 0.0;  ///< f_LR, last period
   double max_abs_torque_n_m = 0.0;
   double max_abs_state = 0.0;
   double max_theta_norm = 0.0;

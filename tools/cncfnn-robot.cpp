@@ -98,6 +98,9 @@ int main(int argc, char** argv) {
   app.add_option("--alpha2", base.alpha(1), "alpha_2 of c' (1/s)")->check(CLI::PositiveNumber);
   app.add_option("--rho", base.rho, "rho of the Riccati-like equation (25)")->check(CLI::PositiveNumber);
   app.add_option("--d0", base.dead_zone, "dead zone d0")->check(CLI::NonNegativeNumber);
+  app.add_option("--eps", base.tanh_width, "epsilon of a_LR = vartheta tanh(b'Pe f_LR / eps)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--sigma", base.sigma, "sigma_1 = sigma_2 of the robust law")->check(CLI::NonNegativeNumber);
   app.add_option("--seed", base.seed, "seed of the random initialisation");
   app.add_option("--ridge", base.fit_ridge, "ridge of the nominal least-squares fit")
       ->check(CLI::NonNegativeNumber);
@@ -115,9 +118,9 @@ int main(int argc, char** argv) {
         {"gradient-random", RobustAdaptationLaw::kGradient, RobotInitialisation::kRandom},
         {"robust-random", RobustAdaptationLaw::kRobust, RobotInitialisation::kRandom},
     };
-    std::printf("two-link robot, %.1f s, dt %.2e s, %d RK4 substep(s), alpha = (%g, %g), rho %g, d0 %g, torque limit %g N m, fixed TS credit %s, seed %llu\n",
+    std::printf("two-link robot, %.1f s, dt %.2e s, %d RK4 substep(s), alpha = (%g, %g), rho %g, d0 %g, eps %g, sigma %g, torque limit %g N m, fixed TS credit %s, seed %llu\n",
                 base.duration_s, base.dt_s, base.rk4_substeps, base.alpha(0), base.alpha(1), base.rho,
-                base.dead_zone, base.torque_limit_n_m, base.fixed_ts_credit ? "yes" : "no",
+                base.dead_zone, base.tanh_width, base.sigma, base.torque_limit_n_m, base.fixed_ts_credit ? "yes" : "no",
                 static_cast<unsigned long long>(base.seed));
     for (const auto law : {RobustAdaptationLaw::kGradient, RobustAdaptationLaw::kRobust}) {
       RobotExperimentConfig cfg = base;
@@ -128,26 +131,28 @@ int main(int argc, char** argv) {
                   law == RobustAdaptationLaw::kGradient ? "gradient, Riccati (25)" : "robust, Lyapunov",
                   p(0, 0), p(0, 1), p(1, 0), p(1, 1), p(1, 0), p(1, 1));
     }
-    std::printf("%-17s %11s %11s %11s %11s %11s %11s %10s %9s %9s %7s %s\n", "case", "rms e1", "rms e2",
+    std::printf("%-17s %11s %11s %11s %11s %11s %11s %10s %9s %9s %7s %9s %s\n", "case", "rms e1", "rms e2",
                 "resid rms1", "resid rms2", "resid max1", "resid max2", "max|u|", "max|th|", "max|om|",
-                "max|vt|", "finite");
+                "max|vt|", "max|x|", "finite");
     for (const auto& c : cases) {
       RobotExperimentConfig cfg = base;
       cfg.law = c.law;
       cfg.init = c.init;
       const RobotExperimentResult r = cncfnn::sim::run_robot_experiment(cfg);
       write_series(dir / (c.name + ".dat"), r);
-      std::printf("%-17s %11.3e %11.3e %11.3e %11.3e %11.3e %11.3e %10.3e %9.3g %9.3g %7.3g %s\n",
+      std::printf("%-17s %11.3e %11.3e %11.3e %11.3e %11.3e %11.3e %10.3e %9.3g %9.3g %7.3g %9.3g %s\n",
                   c.name.c_str(), r.rms_error_rad(0), r.rms_error_rad(1), r.residual_rms_rad(0),
                   r.residual_rms_rad(1), r.residual_max_rad(0), r.residual_max_rad(1),
                   r.max_abs_torque_n_m, r.max_theta_norm, r.max_omega_norm, r.max_abs_vartheta,
-                  r.finite ? "yes" : "NO");
+                  r.max_abs_state, r.finite ? "yes" : "NO");
       std::printf("  init |theta| %.3g |omega| %.3g, fit rms f %.3g g %.3g; steps %lld, regularised %lld, "
-                  "saturated %lld, rejected %lld, dead zone %lld\n",
+                  "saturated %lld, rejected %lld, dead zone %lld; last period: f_LR mean %.3g, "
+                  "rms b'Pe f_LR/eps (%.2g, %.2g)\n",
                   r.initial_theta_norm, r.initial_omega_norm, r.fit_rms_f, r.fit_rms_g,
                   static_cast<long long>(r.steps), static_cast<long long>(r.regularised_steps),
                   static_cast<long long>(r.saturated_steps), static_cast<long long>(r.rejected_updates),
-                  static_cast<long long>(r.dead_zone_steps));
+                  static_cast<long long>(r.dead_zone_steps), r.residual_spread_basis_mean,
+                  r.residual_tanh_arg_rms(0), r.residual_tanh_arg_rms(1));
       std::fflush(stdout);
     }
     std::printf("(rms over the whole run; resid = last 4 s, one period of eq. 49; errors in rad, u in N m)\n");
