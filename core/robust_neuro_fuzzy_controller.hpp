@@ -50,7 +50,7 @@ struct RobustNfcConfig {
   double theta_max = 1e3;                ///< radius of M_theta (each theta_i block)
   double omega_max = 1e2;                ///< radius of M_omega (each omega_ij block)
   double vartheta_max = 1e2;             ///< bound of M_vartheta
-  double boundary_layer = 1.0;           ///< epsilon_theta = epsilon_vartheta, relative to nothing (absolute)
+  double boundary_layer = 1.0;           ///< epsilon_theta = epsilon_vartheta: thickness of the projection layer
   double min_rcond = 1e-8;               ///< below this reciprocal condition of G^ the inverse is damped
   Eigen::VectorXd input_limit;           ///< m: |u_i| <= limit (inf allowed)
   /// Eq. (8) read literally: the credit of the always-fired rule N+1 in the

@@ -8,6 +8,7 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "core/consequent_membership.hpp"
 #include "core/feed_controller.hpp"
@@ -328,6 +329,61 @@ TEST(RobustNfc, FixedTsCreditHoldsTheAlwaysFiredRulesWeightAtOne) {
   // The off-diagonal TS weight keeps adapting.
   const Eigen::Index n = ctl.num_rules();
   EXPECT_NE(ctl.parameters().weights(n + (n + 1) + n, 0), 0.5);
+}
+
+TEST(RobustNfc, GridRulesEnumerateEveryTermCombinationFirstStateSlowest) {
+  Eigen::MatrixXd centres;
+  Eigen::MatrixXd curvatures;
+  make_grid_rules(Eigen::Vector3d(-1.8, 0.0, 1.8), 0.25, 4, centres, curvatures);
+  ASSERT_EQ(centres.rows(), 81);
+  EXPECT_EQ(centres.row(0), Eigen::RowVector4d(-1.8, -1.8, -1.8, -1.8));
+  EXPECT_EQ(centres.row(1), Eigen::RowVector4d(-1.8, -1.8, -1.8, 0.0));
+  EXPECT_EQ(centres.row(27), Eigen::RowVector4d(0.0, -1.8, -1.8, -1.8));
+  EXPECT_EQ(centres.row(80), Eigen::RowVector4d(1.8, 1.8, 1.8, 1.8));
+  EXPECT_TRUE((curvatures.array() == 0.25).all());
+  // exp(-(x - m)^2 / 0.25) is the paper's exp(-4 (x - m)^2).
+  EXPECT_DOUBLE_EQ(std::exp(-(0.5 - 1.8) * (0.5 - 1.8) / 0.25), std::exp(-4.0 * (0.5 - 1.8) * (0.5 - 1.8)));
+}
+
+TEST(RobustNfc, LeastSquaresFitEqualsThePrimalRidgeSolution) {
+  // The fit uses the dual form Phi^T (Phi Phi^T + l I)^-1 y; it must equal
+  // the primal (Phi^T Phi + l I)^-1 Phi^T y, and G^, f^ must match the samples
+  // where the ridge is negligible and the samples are few.
+  RobustNeuroFuzzyController ctl(small_config(RobustAdaptationLaw::kRobust));
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> d(-1.5, 1.5);
+  std::vector<Eigen::VectorXd> xs;
+  std::vector<Eigen::VectorXd> fs;
+  std::vector<Eigen::MatrixXd> gs;
+  for (int k = 0; k < 5; ++k) {
+    xs.emplace_back(Eigen::Vector3d(d(rng), d(rng), d(rng)));
+    fs.emplace_back(Eigen::Vector2d(d(rng), d(rng)));
+    gs.emplace_back(Eigen::Matrix2d::Random());
+  }
+  const double ridge = 1e-3;
+  const RobustNfcParameters p = fit_parameters_least_squares(ctl, xs, fs, gs, ridge);
+  const Eigen::Index rules = ctl.num_rules();
+  Eigen::MatrixXd phi(5, rules);
+  Eigen::VectorXd y(5);
+  for (int k = 0; k < 5; ++k) {
+    for (Eigen::Index j = 0; j < rules; ++j) {
+      phi(k, j) = -std::exp(-((xs[k].transpose() - ctl.config().rule_centres.row(j)).array().square() /
+                              ctl.config().rule_curvatures.row(j).array()).sum());
+    }
+    y(k) = fs[k](1);
+  }
+  const Eigen::VectorXd primal =
+      (phi.transpose() * phi + ridge * Eigen::MatrixXd::Identity(rules, rules)).ldlt().solve(phi.transpose() * y);
+  EXPECT_TRUE(p.weights.col(1).head(rules).isApprox(primal, 1e-8));
+  RobustNeuroFuzzyController probe(ctl.config());
+  probe.set_parameters(fit_parameters_least_squares(ctl, xs, fs, gs, 1e-12));
+  Eigen::VectorXd f(2);
+  Eigen::MatrixXd g(2, 2);
+  for (int k = 0; k < 5; ++k) {
+    probe.estimate_model(xs[k], f, g);
+    EXPECT_TRUE(f.isApprox(fs[k], 1e-6));
+    EXPECT_TRUE(g.isApprox(gs[k], 1e-6));
+  }
 }
 
 TEST(RobustNfc, DeadZoneStopsAdaptation) {
