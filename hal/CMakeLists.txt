@@ -7,3 +7,17 @@ add_library(cncfnn_can_protocol STATIC
 )
 target_include_directories(cncfnn_can_protocol PUBLIC ${PROJECT_SOURCE_DIR})
 cncfnn_set_warnings(cncfnn_can_protocol)
+
+# cncfnn_hal_socketcan: the SocketCAN force and CNC backends (Linux raw CAN
+# sockets). Builds on any Linux; needs a CAN kernel (or the HIL VM) to run.
+add_library(cncfnn_hal_socketcan STATIC
+  can_bus_state.cpp
+  socketcan_cnc_interface.cpp
+  socketcan_config.cpp
+  socketcan_force_source.cpp
+  socketcan_socket.cpp
+  socketcan_stats.cpp
+)
+target_include_directories(cncfnn_hal_socketcan PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(cncfnn_hal_socketcan PUBLIC cncfnn_can_protocol)
+cncfnn_set_warnings(cncfnn_hal_socketcan)

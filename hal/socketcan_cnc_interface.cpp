@@ -1,0 +1,192 @@
+#include "hal/socketcan_cnc_interface.hpp"
+
+#include <time.h>
+
+#include <utility>
+
+namespace cncfnn::hal {
+namespace {
+
+constexpr std::int64_t kNsPerUs = 1000;
+constexpr std::int64_t kNsPerMs = 1000000;
+
+std::int64_t monotonic_ns() noexcept {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
+}
+
+}  // namespace
+
+SocketCanCncInterface::SocketCanCncInterface(SocketCanConfig config)
+    : config_((validate_or_throw(config), std::move(config))),
+      status_stream_(static_cast<std::uint8_t>(config_.max_counter_delta), config_.status_timeout_us * kNsPerUs),
+      heartbeat_stream_(static_cast<std::uint8_t>(config_.max_counter_delta),
+                        config_.heartbeat_timeout_us * kNsPerUs) {}
+
+void SocketCanCncInterface::configure() {
+  const std::uint32_t ids[] = {config_.status_id, config_.heartbeat_id(config_.gateway_node)};
+  socket_.open(config_.interface, ids, /*error_frames=*/true);
+  rx_.assign(config_.max_frames_per_read, CanRxEntry{});
+}
+
+void SocketCanCncInterface::start(std::int64_t now_ns) noexcept {
+  status_stream_.start(now_ns);
+  heartbeat_stream_.start(now_ns);
+  activated_ns_ = now_ns;
+  next_heartbeat_ns_ = now_ns;
+  gateway_fault_ = false;
+  control_accepted_ = false;
+  active_ = true;
+}
+
+void SocketCanCncInterface::activate() {
+  if (!socket_.is_open()) configure();
+  (void)socket_.drain();
+  start(monotonic_ns());
+}
+
+void SocketCanCncInterface::activate_without_socket(std::int64_t now_ns) noexcept { start(now_ns); }
+
+void SocketCanCncInterface::deactivate() noexcept {
+  if (active_ && socket_.is_open()) {
+    // Hand the override back to the panel: one command with "control active" clear.
+    can::Frame frames[2];
+    const std::size_t n = build_frames(monotonic_ns(), OverrideCommand{}, /*control_active=*/false, frames);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (socket_.send(frames[i])) {
+        ++stats_.tx_ok;
+      } else {
+        ++stats_.tx_failed;
+      }
+    }
+  }
+  active_ = false;
+}
+
+std::size_t SocketCanCncInterface::build_frames(std::int64_t now_ns, const OverrideCommand& cmd,
+                                                bool control_active, std::span<can::Frame, 2> out) noexcept {
+  std::int32_t pct = cmd.override_pct;
+  if (pct < 0) pct = 0;
+  if (pct > can::kOverrideMaxPct) pct = can::kOverrideMaxPct;
+  out[0] = can::encode_override(config_.override_id, tx_counter_,
+                                {static_cast<std::uint8_t>(pct), cmd.feed_hold, control_active});
+  tx_counter_ = can::next_counter(tx_counter_);
+  if (now_ns < next_heartbeat_ns_) return 1;
+  next_heartbeat_ns_ = now_ns + config_.heartbeat_period_us * kNsPerUs;
+  const auto uptime_ms = static_cast<std::uint32_t>((now_ns - activated_ns_) / kNsPerMs);
+  out[1] = can::encode_heartbeat(config_.heartbeat_id(config_.daemon_node), heartbeat_counter_,
+                                 {can::NodeState::kOperational, static_cast<std::uint8_t>(config_.daemon_node),
+                                  uptime_ms});
+  heartbeat_counter_ = can::next_counter(heartbeat_counter_);
+  return 2;
+}
+
+Status SocketCanCncInterface::write(std::int64_t now_ns, const OverrideCommand& cmd) noexcept {
+  if (!active_ || !socket_.is_open()) return Status::kNotActive;
+  can::Frame frames[2];
+  const std::size_t n = build_frames(now_ns, cmd, /*control_active=*/true, frames);
+  bool ok = cmd.override_pct >= 0 && cmd.override_pct <= can::kOverrideMaxPct;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (socket_.send(frames[i])) {
+      ++stats_.tx_ok;
+    } else {
+      ++stats_.tx_failed;
+      ok = false;
+    }
+  }
+  return ok ? Status::kOk : Status::kFault;
+}
+
+Status SocketCanCncInterface::read(std::int64_t now_ns, CncState& out) noexcept {
+  if (!active_ || !socket_.is_open()) return Status::kNotActive;
+  std::size_t n = 0;
+  while (n < rx_.size()) {
+    const CanSocket::Rx r = socket_.receive(rx_[n].frame);
+    if (r == CanSocket::Rx::kEmpty) break;
+    if (r == CanSocket::Rx::kFailed) {
+      ++stats_.rx_failures;
+      break;
+    }
+    rx_[n].error_frame = (r == CanSocket::Rx::kErrorFrame);
+    ++n;
+  }
+  if (n == rx_.size()) ++stats_.rx_budget_hits;
+  return process(std::span<const CanRxEntry>(rx_.data(), n), now_ns, out);
+}
+
+Status SocketCanCncInterface::process(std::span<const CanRxEntry> frames, std::int64_t now_ns,
+                                      CncState& out) noexcept {
+  if (!active_) return Status::kNotActive;
+  std::uint32_t flags = 0;
+  const std::uint32_t heartbeat_id = config_.heartbeat_id(config_.gateway_node);
+  for (const CanRxEntry& e : frames) {
+    if (e.error_frame) {
+      bus_.on_error_frame(e.frame.id, e.frame.data);
+      continue;
+    }
+    if (e.frame.id == config_.status_id && !e.frame.extended) {
+      flags |= handle_status(e.frame, now_ns, out);
+    } else if (e.frame.id == heartbeat_id && !e.frame.extended) {
+      flags |= handle_heartbeat(e.frame, now_ns);
+    } else {
+      ++stats_.unexpected_id;
+    }
+  }
+  flags |= bus_.fault_flags();
+  flags |= status_stream_.check_timeout(now_ns, stats_);
+  flags |= heartbeat_stream_.check_timeout(now_ns, stats_);
+  if (gateway_fault_) flags |= kSensorFaultRange;
+  stats_.error_frames = bus_.error_frames();
+  stats_.bus_off_events = bus_.bus_off_events();
+  stats_.error_passive_events = bus_.error_passive_events();
+  stats_.bus_recoveries = bus_.recoveries();
+  last_flags_ = flags;
+  if (flags & kSensorFaultStale) return Status::kStale;
+  return flags != 0 ? Status::kFault : Status::kOk;
+}
+
+std::uint32_t SocketCanCncInterface::handle_status(const can::Frame& f, std::int64_t now_ns,
+                                                   CncState& out) noexcept {
+  can::StatusPayload p;
+  std::uint8_t counter = 0;
+  const can::DecodeError e = can::decode_status(f, p, counter);
+  if (e != can::DecodeError::kNone) {
+    ++stats_.rejected[static_cast<std::size_t>(e)];
+    return fault_flag_for(e);
+  }
+  if (const std::uint32_t seq = status_stream_.accept(counter, stats_); seq != 0) return seq;
+  bus_.on_valid_frame();
+  status_stream_.mark_fresh(now_ns);
+  ++stats_.frames_accepted;
+  out.applied_override_pct = p.applied_override_pct;
+  out.actual_feed_mm_per_min = p.actual_feed_mm_per_min;
+  out.programmed_feed_mm_per_min = p.programmed_feed_mm_per_min;
+  out.feed_hold = p.feed_hold;
+  out.cycle_running = p.cycle_running;
+  out.t_ns = now_ns;
+  control_accepted_ = p.control_accepted;
+  return 0;
+}
+
+std::uint32_t SocketCanCncInterface::handle_heartbeat(const can::Frame& f, std::int64_t now_ns) noexcept {
+  can::HeartbeatPayload p;
+  std::uint8_t counter = 0;
+  const can::DecodeError e = can::decode_heartbeat(f, p, counter);
+  if (e != can::DecodeError::kNone) {
+    ++stats_.rejected[static_cast<std::size_t>(e)];
+    return fault_flag_for(e);
+  }
+  if (p.node_id != config_.gateway_node) {
+    ++stats_.wrong_node;
+    return kSensorFaultFrame;
+  }
+  if (const std::uint32_t seq = heartbeat_stream_.accept(counter, stats_); seq != 0) return seq;
+  bus_.on_valid_frame();
+  heartbeat_stream_.mark_fresh(now_ns);
+  ++stats_.frames_accepted;
+  gateway_fault_ = (p.state == can::NodeState::kFault);
+  return 0;
+}
+
+}  // namespace cncfnn::hal

@@ -1,0 +1,152 @@
+#include "hal/socketcan_force_source.hpp"
+
+#include <time.h>
+
+#include <algorithm>
+#include <utility>
+
+namespace cncfnn::hal {
+namespace {
+
+constexpr std::int64_t kNsPerUs = 1000;
+
+std::int64_t monotonic_ns() noexcept {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
+}
+
+}  // namespace
+
+SocketCanForceSource::SocketCanForceSource(SocketCanConfig config)
+    : config_((validate_or_throw(config), std::move(config))),
+      force_stream_(static_cast<std::uint8_t>(config_.max_counter_delta), config_.force_timeout_us * kNsPerUs),
+      heartbeat_stream_(static_cast<std::uint8_t>(config_.max_counter_delta),
+                        config_.heartbeat_timeout_us * kNsPerUs) {}
+
+void SocketCanForceSource::configure() {
+  const std::uint32_t ids[] = {config_.force_id, config_.heartbeat_id(config_.dynamometer_node)};
+  socket_.open(config_.interface, ids, /*error_frames=*/true);
+  rx_.assign(config_.max_frames_per_read, CanRxEntry{});
+}
+
+void SocketCanForceSource::start(std::int64_t now_ns) noexcept {
+  force_stream_.start(now_ns);
+  heartbeat_stream_.start(now_ns);
+  node_fault_ = false;
+  active_ = true;
+}
+
+void SocketCanForceSource::activate() {
+  if (!socket_.is_open()) configure();
+  (void)socket_.drain();  // frames queued before activation are not fresh
+  start(monotonic_ns());
+}
+
+void SocketCanForceSource::activate_without_socket(std::int64_t now_ns) noexcept { start(now_ns); }
+
+void SocketCanForceSource::deactivate() noexcept { active_ = false; }
+
+Status SocketCanForceSource::read(std::int64_t now_ns, ForceBlock& out) noexcept {
+  if (!active_ || !socket_.is_open()) {
+    out.count = 0;
+    return Status::kNotActive;
+  }
+  std::size_t n = 0;
+  while (n < rx_.size()) {
+    const CanSocket::Rx r = socket_.receive(rx_[n].frame);
+    if (r == CanSocket::Rx::kEmpty) break;
+    if (r == CanSocket::Rx::kFailed) {
+      ++stats_.rx_failures;
+      break;
+    }
+    rx_[n].error_frame = (r == CanSocket::Rx::kErrorFrame);
+    ++n;
+  }
+  if (n == rx_.size()) ++stats_.rx_budget_hits;
+  return process(std::span<const CanRxEntry>(rx_.data(), n), now_ns, out);
+}
+
+Status SocketCanForceSource::process(std::span<const CanRxEntry> frames, std::int64_t now_ns,
+                                     ForceBlock& out) noexcept {
+  out.count = 0;
+  out.fault_flags = 0;
+  if (!active_) return Status::kNotActive;
+  std::uint32_t flags = 0;
+  const std::uint32_t heartbeat_id = config_.heartbeat_id(config_.dynamometer_node);
+  for (const CanRxEntry& e : frames) {
+    if (e.error_frame) {
+      bus_.on_error_frame(e.frame.id, e.frame.data);
+      continue;
+    }
+    if (e.frame.id == config_.force_id && !e.frame.extended) {
+      flags |= handle_force(e.frame, now_ns, out);
+    } else if (e.frame.id == heartbeat_id && !e.frame.extended) {
+      flags |= handle_heartbeat(e.frame, now_ns);
+    } else {
+      ++stats_.unexpected_id;
+    }
+  }
+  flags |= bus_.fault_flags();
+  flags |= force_stream_.check_timeout(now_ns, stats_);
+  flags |= heartbeat_stream_.check_timeout(now_ns, stats_);
+  if (node_fault_) flags |= kSensorFaultRange;
+  stats_.error_frames = bus_.error_frames();
+  stats_.bus_off_events = bus_.bus_off_events();
+  stats_.error_passive_events = bus_.error_passive_events();
+  stats_.bus_recoveries = bus_.recoveries();
+
+  out.fault_flags = flags;
+  out.t_ns = out.count > 0 ? now_ns : force_stream_.last_ns();
+  if (flags & kSensorFaultStale) return Status::kStale;
+  if (flags != 0) return Status::kFault;
+  return out.count > 0 ? Status::kOk : Status::kStale;
+}
+
+std::uint32_t SocketCanForceSource::handle_force(const can::Frame& f, std::int64_t now_ns,
+                                                 ForceBlock& out) noexcept {
+  can::ForcePayload p;
+  std::uint8_t counter = 0;
+  const can::DecodeError e = can::decode_force(f, p, counter);
+  if (e != can::DecodeError::kNone) {
+    ++stats_.rejected[static_cast<std::size_t>(e)];
+    return fault_flag_for(e);
+  }
+  if (const std::uint32_t seq = force_stream_.accept(counter, stats_); seq != 0) return seq;
+  bus_.on_valid_frame();
+  force_stream_.mark_fresh(now_ns);
+  if (p.amplifier_reset || node_fault_) {
+    ++stats_.node_not_ready;
+    return kSensorFaultRange;
+  }
+  ++stats_.frames_accepted;
+  if (out.count == out.samples.size()) {  // keep the newest samples
+    std::move(out.samples.begin() + 1, out.samples.end(), out.samples.begin());
+    --out.count;
+    ++stats_.block_overflows;
+  }
+  out.samples[out.count++] = ForceSample{p.fx_n, p.fy_n, p.fz_n};
+  return p.amplifier_overload ? static_cast<std::uint32_t>(kSensorFaultRail) : 0u;
+}
+
+std::uint32_t SocketCanForceSource::handle_heartbeat(const can::Frame& f, std::int64_t now_ns) noexcept {
+  can::HeartbeatPayload p;
+  std::uint8_t counter = 0;
+  const can::DecodeError e = can::decode_heartbeat(f, p, counter);
+  if (e != can::DecodeError::kNone) {
+    ++stats_.rejected[static_cast<std::size_t>(e)];
+    return fault_flag_for(e);
+  }
+  if (p.node_id != config_.dynamometer_node) {
+    ++stats_.wrong_node;
+    return kSensorFaultFrame;
+  }
+  if (const std::uint32_t seq = heartbeat_stream_.accept(counter, stats_); seq != 0) return seq;
+  bus_.on_valid_frame();
+  heartbeat_stream_.mark_fresh(now_ns);
+  ++stats_.frames_accepted;
+  node_fault_ = (p.state == can::NodeState::kFault);
+  return 0;
+}
+
+}  // namespace cncfnn::hal
