@@ -94,8 +94,16 @@ mkdir -p "$cache"
 exec 9>"$cache/.lock"
 flock 9  # one preparer at a time; the kernel dir is read-only afterwards
 
-pkg=$(apt-cache depends linux-image-amd64 2>/dev/null |
-  sed -n 's/^ *Depends: \(linux-image-[0-9][^ ]*-amd64\)$/\1/p' | head -n 1 || true)
+# apt-cache takes about 1.5 s: its answer is reused for a day.
+pkg=""
+if [[ -f "$cache/package" && -n $(find "$cache/package" -mmin -1440 2>/dev/null) ]]; then
+  pkg=$(cat "$cache/package")
+fi
+if [[ -z "$pkg" ]]; then
+  pkg=$(apt-cache depends linux-image-amd64 2>/dev/null |
+    sed -n 's/^ *Depends: \(linux-image-[0-9][^ ]*-amd64\)$/\1/p' | head -n 1 || true)
+  [[ -n "$pkg" ]] && echo "$pkg" >"$cache/package"
+fi
 if [[ -z "$pkg" ]]; then
   # Offline: fall back on the newest kernel already cached.
   pkg=$(ls -1 "$cache" 2>/dev/null | grep '^linux-image-' | sort -V | tail -n 1 || true)

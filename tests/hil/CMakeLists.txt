@@ -1,0 +1,28 @@
+# Hardware-in-the-loop tests over vcan (label hil). They need a kernel with
+# CAN: run-in-vm.sh runs them directly on such a host, else in a throw-away
+# qemu VM booting Debian's kernel. They fail loudly if that is impossible;
+# CNCFNN_HIL_SKIP=1 skips them explicitly (ctest shows them as skipped).
+
+set(CNCFNN_HIL_RUNNER ${CMAKE_CURRENT_SOURCE_DIR}/run-in-vm.sh)
+
+# Not registered with gtest discovery: the binary cannot run on this host.
+add_executable(hil_socketcan_vcan socketcan_vcan_test.cpp)
+target_link_libraries(hil_socketcan_vcan PRIVATE cncfnn_hal_socketcan GTest::gtest_main)
+target_include_directories(hil_socketcan_vcan PRIVATE ${PROJECT_SOURCE_DIR})
+cncfnn_set_warnings(hil_socketcan_vcan)
+
+# cncfnn_add_hil_test(NAME COMMAND ...): one VM boot running COMMAND.
+function(cncfnn_add_hil_test name)
+  add_test(NAME ${name} COMMAND ${CNCFNN_HIL_RUNNER} --timeout 240 -- ${ARGN}
+           WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+  set_tests_properties(${name} PROPERTIES LABELS hil TIMEOUT 600 SKIP_RETURN_CODE 77
+                       RESOURCE_LOCK cncfnn_hil_vm)
+endfunction()
+
+cncfnn_add_hil_test(hil.socketcan_vcan $<TARGET_FILE:hil_socketcan_vcan>)
+
+# The runner's result channel carries the command's own exit status.
+add_test(NAME hil.runner_passes_exit_status
+         COMMAND ${CNCFNN_HIL_RUNNER} --timeout 120 -- sh -c "ip link show vcan0 >/dev/null && exit 7")
+set_tests_properties(hil.runner_passes_exit_status PROPERTIES LABELS hil TIMEOUT 300
+                     PASS_REGULAR_EXPRESSION "hil: finished rc=7 in" RESOURCE_LOCK cncfnn_hil_vm)
