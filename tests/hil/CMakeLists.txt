@@ -25,4 +25,14 @@ cncfnn_add_hil_test(hil.socketcan_vcan $<TARGET_FILE:hil_socketcan_vcan>)
 add_test(NAME hil.runner_passes_exit_status
          COMMAND ${CNCFNN_HIL_RUNNER} --timeout 120 -- sh -c "ip link show vcan0 >/dev/null && exit 7")
 set_tests_properties(hil.runner_passes_exit_status PROPERTIES LABELS hil TIMEOUT 300
-                     PASS_REGULAR_EXPRESSION "hil: finished rc=7 in" RESOURCE_LOCK cncfnn_hil_vm)
+                     PASS_REGULAR_EXPRESSION "hil: finished rc=7 in" RESOURCE_LOCK cncfnn_hil_vm
+                     SKIP_REGULAR_EXPRESSION "SKIPPED because CNCFNN_HIL_SKIP=1")
+
+# Closed loop against the bus peer process with every fault kind injected.
+add_executable(hil_canpeer_faults canpeer_faults_test.cpp)
+target_link_libraries(hil_canpeer_faults PRIVATE cncfnn_hal_socketcan GTest::gtest_main)
+target_include_directories(hil_canpeer_faults PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(hil_canpeer_faults PRIVATE CNCFNN_CANPEER_PATH="$<TARGET_FILE:cncfnn-canpeer>")
+add_dependencies(hil_canpeer_faults cncfnn-canpeer)
+cncfnn_set_warnings(hil_canpeer_faults)
+cncfnn_add_hil_test(hil.canpeer_faults $<TARGET_FILE:hil_canpeer_faults>)

@@ -34,7 +34,7 @@ elapsed() { awk -v a="$1" -v b="$(now_s)" 'BEGIN { printf "%.1f", b - a }'; }
 # Single-quotes a word for /bin/sh.
 shq() { printf "'%s'" "$(printf '%s' "$1" | sed "s/'/'\\\\''/g")"; }
 
-envs=(PATH HOME LANG TERM GTEST_COLOR GTEST_FILTER GTEST_OUTPUT CNCFNN_HIL_OUT)
+envs=(PATH HOME LANG TERM GTEST_COLOR GTEST_FILTER GTEST_OUTPUT CNCFNN_HIL_OUT CNCFNN_HIL_RUN_MODE)
 vcans=()
 timeout_s=300
 while [[ $# -gt 0 ]]; do
@@ -70,7 +70,7 @@ run_on_host() {
   local setup="ip link set lo up && ip route add 239.255.0.0/16 dev lo"
   for v in "${vcans[@]}"; do setup+=" && ip link add dev $v type vcan && ip link set $v up"; done
   set +e
-  unshare -n sh -c "$setup && exec \"\$@\"" sh "$@"
+  CNCFNN_HIL_RUN_MODE=host unshare -n sh -c "$setup && exec \"\$@\"" sh "$@"
   local rc=$?
   set -e
   say "finished rc=$rc in $(elapsed "$start") s"
@@ -242,7 +242,7 @@ boot_once() {  # sets run_rc (command status) or returns 1 on infrastructure fai
   cp "$kdir/modules.order" "$tmp/root/modules.order"
   printf '%s\n' "${vcans[@]}" >"$tmp/root/vcans"
   write_init "$tmp/root" "$nonce" "$out"
-  CNCFNN_HIL_OUT="$out" write_run_script "$tmp/root/run.sh"
+  CNCFNN_HIL_OUT="$out" CNCFNN_HIL_RUN_MODE=vm write_run_script "$tmp/root/run.sh"
   (cd "$tmp/root" && find . | cpio -o -H newc --quiet >"$tmp/initramfs.cpio")
 
   : >"$tmp/console.log"

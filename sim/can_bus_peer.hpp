@@ -1,0 +1,170 @@
+#pragma once
+// The bus peer: plays the dynamometer node and the FANUC gateway of
+// docs/can-protocol.md on a CAN interface, driven by a simulated machine in
+// real time, with fault injection. Used by tools/cncfnn-canpeer and the HIL
+// tests, so the daemon runs unchanged against a separate process.
+//
+// Gateway semantics: an accepted override command with "control active"
+// is written to the CNC (latched at the next PMC scan by the plant); a command
+// with it clear, or no valid command for command_timeout_s, hands the CNC
+// back to the panel override (100 %).
+
+#include <cstdint>
+#include <random>
+#include <span>
+#include <vector>
+
+#include "hal/socketcan_config.hpp"
+#include "hal/socketcan_socket.hpp"
+
+namespace cncfnn::sim {
+
+/// What the peer needs from a simulated machine.
+class PeerPlant {
+ public:
+  virtual ~PeerPlant() = default;
+  /// Advance to `t_ns` (since the start), monotonically.
+  virtual void advance_to(std::int64_t t_ns) noexcept = 0;
+  virtual void command(int override_pct, bool feed_hold) noexcept = 0;
+  virtual void force_n(double& fx, double& fy, double& fz) const noexcept = 0;
+  [[nodiscard]] virtual int applied_override_pct() const noexcept = 0;
+  [[nodiscard]] virtual double actual_feed_mm_per_min() const noexcept = 0;
+  [[nodiscard]] virtual double programmed_feed_mm_per_min() const noexcept = 0;
+  [[nodiscard]] virtual bool feed_hold() const noexcept = 0;
+  [[nodiscard]] virtual bool cycle_running() const noexcept = 0;
+};
+
+/// A small stand-in machine until sim::MachineModel is on main: FANUC timing
+/// (override and feed hold latched once per 8 ms PMC scan, 20 ms drive dead
+/// time, 100 ms first-order feed lag), mean cutting force proportional to the
+/// actual feed and to the axial depth (which doubles between 2 s and 4 s, as
+/// in Zhou et al.'s varying-depth test), plus a tooth-passing ripple.
+class ProfilePlant final : public PeerPlant {
+ public:
+  struct Params {
+    double programmed_feed_mm_per_min = 240.0;
+    double force_n_per_mm_per_min = 3.125;  ///< 750 N at 240 mm/min, nominal depth
+    double depth_step_start_s = 2.0;
+    double depth_step_end_s = 4.0;
+    double depth_step_factor = 2.0;
+    double tooth_frequency_hz = 80.0;  ///< 1200 rpm, 4 teeth
+    double ripple_share = 0.3;
+    double pmc_scan_s = 0.008;
+    double drive_dead_time_s = 0.020;
+    double drive_time_constant_s = 0.100;
+  };
+  explicit ProfilePlant(const Params& p);
+  void advance_to(std::int64_t t_ns) noexcept override;
+  void command(int override_pct, bool feed_hold) noexcept override;
+  void force_n(double& fx, double& fy, double& fz) const noexcept override;
+  [[nodiscard]] int applied_override_pct() const noexcept override { return applied_pct_; }
+  [[nodiscard]] double actual_feed_mm_per_min() const noexcept override { return feed_; }
+  [[nodiscard]] double programmed_feed_mm_per_min() const noexcept override { return p_.programmed_feed_mm_per_min; }
+  [[nodiscard]] bool feed_hold() const noexcept override { return hold_; }
+  [[nodiscard]] bool cycle_running() const noexcept override { return true; }
+
+ private:
+  Params p_;
+  std::int64_t t_ns_ = 0;
+  std::int64_t next_scan_ns_ = 0;
+  int requested_pct_ = 100;
+  bool requested_hold_ = false;
+  int applied_pct_ = 100;
+  bool hold_ = false;
+  double feed_ = 0.0;
+  std::vector<double> dead_time_;  // commanded feed per ms, ring
+  std::size_t dead_index_ = 0;
+};
+
+enum class PeerFault : std::uint8_t {
+  kDrop,           ///< drop a share of the frames
+  kDelay,          ///< hold every frame back by delay_s
+  kCorruptCrc,     ///< flip a CRC bit
+  kFreezeCounter,  ///< repeat the same counter value
+  kSilent,         ///< send nothing (data and heartbeat)
+  kBabble,         ///< flood babble_id with garbage frames
+  kOutOfRange,     ///< Fx = 7000 N (force) / actual feed 65000 mm/min (status)
+};
+
+enum class PeerNode : std::uint8_t { kDynamometer, kGateway };
+
+struct FaultWindow {
+  PeerFault kind = PeerFault::kSilent;
+  PeerNode node = PeerNode::kDynamometer;
+  double start_s = 0.0;
+  double duration_s = 0.0;
+  double drop_share = 0.5;
+  double delay_s = 0.05;
+  std::uint32_t babble_id = 0x110;
+  int babble_frames_per_ms = 20;
+};
+
+struct CanPeerConfig {
+  hal::SocketCanConfig bus;         ///< interface and IDs, the daemon's own struct
+  double force_rate_hz = 1000.0;
+  double status_period_s = 0.008;   ///< one status per PMC scan
+  double heartbeat_period_s = 0.1;
+  double command_timeout_s = 0.1;   ///< no valid command this long -> panel override
+  std::uint64_t seed = 1;
+};
+
+struct CanPeerStats {
+  std::uint64_t force_sent = 0;
+  std::uint64_t status_sent = 0;
+  std::uint64_t heartbeats_sent = 0;
+  std::uint64_t dropped = 0;
+  std::uint64_t delayed = 0;
+  std::uint64_t corrupted = 0;
+  std::uint64_t babble_sent = 0;
+  std::uint64_t send_failed = 0;
+  std::uint64_t commands_ok = 0;
+  std::uint64_t commands_rejected = 0;
+  std::uint64_t command_timeouts = 0;
+  int last_command_pct = -1;
+};
+
+class CanBusPeer {
+ public:
+  /// Throws std::invalid_argument on a bad config or fault window.
+  CanBusPeer(const CanPeerConfig& config, PeerPlant& plant, std::vector<FaultWindow> faults);
+  /// Opens the socket (throws with the interface name).
+  void open();
+  /// One real-time step at `t_ns` since the start: receive commands, advance
+  /// the plant, send what is due. No allocation, no blocking.
+  void step(std::int64_t t_ns) noexcept;
+  [[nodiscard]] const CanPeerStats& stats() const noexcept { return stats_; }
+  [[nodiscard]] bool control_accepted() const noexcept { return control_accepted_; }
+
+ private:
+  struct Pending {
+    hal::can::Frame frame;
+    std::int64_t due_ns;
+  };
+  const FaultWindow* active_fault(PeerNode node, std::int64_t t_ns) const noexcept;
+  void receive_commands(std::int64_t t_ns) noexcept;
+  void emit(PeerNode node, hal::can::Frame f, std::int64_t t_ns) noexcept;
+  void transmit(const hal::can::Frame& f) noexcept;
+  void flush_delayed(std::int64_t t_ns) noexcept;
+
+  CanPeerConfig config_;
+  PeerPlant& plant_;
+  std::vector<FaultWindow> faults_;
+  hal::CanSocket socket_;
+  std::vector<Pending> delayed_;  // ring, sized at construction
+  std::size_t delayed_head_ = 0;
+  std::size_t delayed_count_ = 0;
+  std::mt19937_64 rng_;
+  std::uint64_t force_index_ = 0;
+  std::int64_t next_status_ns_ = 0;
+  std::int64_t next_heartbeat_ns_ = 0;
+  std::int64_t last_command_ns_ = 0;
+  std::uint8_t force_counter_ = 0;
+  std::uint8_t status_counter_ = 0;
+  std::uint8_t dyn_hb_counter_ = 0;
+  std::uint8_t gw_hb_counter_ = 0;
+  bool control_accepted_ = false;
+  hal::can::CounterCheck command_counter_;
+  CanPeerStats stats_;
+};
+
+}  // namespace cncfnn::sim

@@ -1,0 +1,239 @@
+// Closed loop over vcan against the bus peer process (tools/cncfnn-canpeer):
+// the SocketCAN backends in a 1 ms loop with a small integral force
+// controller regulate the peer's simulated cut, then every injected fault is
+// detected, the override never rises while the data is bad, and the stream
+// recovers. Prints the measured detection and recovery times (HIL-TIMING).
+//
+// Until the daemon (issue 4) is on main this loop stands in for it; it uses
+// the same HAL objects the daemon will.
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <time.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "hal/socketcan_cnc_interface.hpp"
+#include "hal/socketcan_force_source.hpp"
+
+extern char** environ;
+
+namespace cncfnn::hal {
+namespace {
+
+constexpr std::int64_t kMs = 1000000;
+constexpr std::int64_t kS = 1000000000;
+constexpr double kReferenceN = 600.0;
+
+std::int64_t now_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * kS + ts.tv_nsec;
+}
+
+struct Window {
+  const char* name;
+  std::string spec;     // --fault value without start/duration
+  double start_s;
+  double duration_s;
+  bool cnc_side;        // detected by the CNC interface instead of the force source
+  std::uint32_t expect; // fault bits expected during the window (any of them)
+  double limit_ms;      // detection bound: timeout (if any) + 2 loop periods (+ emulation slack)
+};
+
+struct Cycle {
+  double t_s;
+  Status force_status;
+  std::uint32_t force_flags;
+  Status cnc_status;
+  std::uint32_t cnc_flags;
+  int override_pct;
+  double fx_n;
+};
+
+pid_t spawn_peer(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  pid_t pid = -1;
+  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return -1;
+  return pid;
+}
+
+TEST(CanPeerHil, LoopRegulatesAndEveryInjectedFaultIsDetectedAndRecovered) {
+  SocketCanConfig cfg;
+  cfg.interface = "vcan0";
+  // Faults one after another, 0.9 s apart, after 5 s of regulation through the
+  // peer's depth step (2 s .. 4 s).
+  std::vector<Window> windows = {
+      // A force frame is due every 1 ms; the force timeout is 5 ms, the status timeout 20 ms.
+      {"silent", "silent", 5.0, 0.3, false, kSensorFaultStale, 5 + 2},
+      {"corrupt-crc", "corrupt-crc", 5.9, 0.3, false, kSensorFaultCrc, 1 + 2},
+      {"freeze-counter", "freeze-counter", 6.8, 0.3, false, kSensorFaultCounter, 1 + 2},
+      {"out-of-range", "out-of-range", 7.7, 0.3, false, kSensorFaultRange, 1 + 2},
+      {"babble", "babble,id=0x110,rate=20", 8.6, 0.3, false, kSensorFaultCrc, 1 + 2},
+      {"drop-90%", "drop,share=0.9", 9.5, 0.3, false, kSensorFaultStale | kSensorFaultCounter, 5 + 2},
+      {"delay-50ms", "delay,delay=0.05", 10.4, 0.3, false, kSensorFaultStale, 5 + 2},
+      {"gateway-silent", "silent,node=gateway", 11.3, 0.3, true, kSensorFaultStale, 20 + 2},
+  };
+  const double total_s = 12.2;
+
+  SocketCanForceSource force(cfg);
+  SocketCanCncInterface cnc(cfg);
+  force.configure();
+  cnc.configure();
+
+  const std::int64_t t0 = now_ns() + 500 * kMs;  // the peer's t = 0, shared clock
+  std::vector<std::string> args = {CNCFNN_CANPEER_PATH, "--interface", "vcan0", "--duration",
+                                   std::to_string(total_s), "--start-at-ns", std::to_string(t0)};
+  for (const auto& w : windows) {
+    args.push_back("--fault");
+    args.push_back(w.spec + ",start=" + std::to_string(w.start_s) + ",duration=" + std::to_string(w.duration_s));
+  }
+  const pid_t peer = spawn_peer(args);
+  ASSERT_GT(peer, 0) << "could not start " << CNCFNN_CANPEER_PATH;
+
+  timespec next{};
+  next.tv_sec = static_cast<time_t>(t0 / kS);
+  next.tv_nsec = static_cast<long>(t0 % kS);
+  clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
+  force.activate();
+  cnc.activate();
+
+  std::vector<Cycle> log;
+  log.reserve(static_cast<std::size_t>(total_s * 1000) + 100);
+  double override_pct = 100.0;
+  double fx_filtered = 0.0;
+  bool have_force = false;
+  const double ki = 0.5;  // %/(N s): crossover about 4 rad/s on 7.5 N/%
+  ForceBlock block;
+  CncState state;
+  while (true) {
+    const std::int64_t now = now_ns();
+    const double t_s = static_cast<double>(now - t0) / kS;
+    if (t_s > total_s - 0.05) break;
+    const Status fs = force.read(now, block);
+    const Status cs = cnc.read(now, state);
+    double fx = 0.0;
+    for (std::size_t i = 0; i < block.count; ++i) fx += block.samples[i].fx_n;
+    if (block.count > 0) fx /= static_cast<double>(block.count);
+    const bool good = fs == Status::kOk && cs == Status::kOk;
+    if (good) {
+      fx_filtered = have_force ? fx_filtered + (fx - fx_filtered) * (1.0 / 25.0) : fx;
+      have_force = true;
+      override_pct = std::clamp(override_pct + ki * (kReferenceN - fx_filtered) * 0.001, 10.0, 150.0);
+    }
+    // On any fault: hold (never raise). The daemon's supervisor does more.
+    const int cmd = static_cast<int>(std::lround(override_pct));
+    (void)cnc.write(now, {cmd, false});
+    log.push_back({t_s, fs, block.fault_flags, cs, cnc.last_fault_flags(), cmd, fx_filtered});
+    next.tv_nsec += 1000000;
+    if (next.tv_nsec >= 1000000000) {
+      next.tv_nsec -= 1000000000;
+      ++next.tv_sec;
+    }
+    clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
+  }
+  cnc.deactivate();
+  int wstatus = 0;
+  ASSERT_EQ(waitpid(peer, &wstatus, 0), peer);
+  EXPECT_TRUE(WIFEXITED(wstatus) && WEXITSTATUS(wstatus) == 0) << "peer exit status " << wstatus;
+
+  auto mean_force = [&](double a, double b) {
+    double s = 0;
+    int n = 0;
+    for (const auto& c : log) {
+      if (c.t_s >= a && c.t_s < b) {
+        s += c.fx_n;
+        ++n;
+      }
+    }
+    return n ? s / n : 0.0;
+  };
+  const char* mode = std::getenv("CNCFNN_HIL_RUN_MODE");
+  const double before_step = mean_force(1.5, 2.0);
+  const double in_step = mean_force(3.5, 4.0);
+  std::printf("HIL-TIMING regulation: mean force %.0f N at 1.5-2.0 s, %.0f N at 3.5-4.0 s (reference %.0f N, "
+              "depth doubled at 2 s)\n", before_step, in_step, kReferenceN);
+  // Loop stalls under emulation disturb the regulation: 15 % there, 5 % on a CAN host.
+  const double tolerance = (mode && std::string(mode) == "host") ? 0.05 : 0.15;
+  EXPECT_NEAR(before_step, kReferenceN, tolerance * kReferenceN);
+  EXPECT_NEAR(in_step, kReferenceN, tolerance * kReferenceN);
+
+  if (std::getenv("CNCFNN_HIL_DEBUG")) {
+    Status last = Status::kOk;
+    std::uint32_t last_flags = 0;
+    for (const auto& c : log) {
+      if (c.force_status != last || c.force_flags != last_flags) {
+        std::printf("DBG t=%.4f force status %d flags 0x%03x\n", c.t_s, static_cast<int>(c.force_status), c.force_flags);
+        last = c.force_status;
+        last_flags = c.force_flags;
+      }
+    }
+  }
+  // Under TCG emulation on a shared host a process can stall for tens of ms
+  // (HIL-NOTES: frame latency up to 145 ms on a loaded host). The loop's own
+  // longest stall between the fault's start and its detection is added to the
+  // bound (a stalled loop cannot detect anything), plus 20 ms for the peer
+  // process's stalls, which the loop cannot see. On a host with CAN: + 1 ms.
+  const double slack_ms = (mode && std::string(mode) == "host") ? 1.0 : 20.0;
+  std::printf("HIL-TIMING run mode %s, detection slack %.0f ms\n", mode ? mode : "unknown", slack_ms);
+  for (const auto& w : windows) {
+    const double end_s = w.start_s + w.duration_s;
+    double detect_s = -1.0;
+    double recover_s = -1.0;
+    std::uint32_t seen = 0;
+    int ok_run = 0;
+    double first_ok_s = 0.0;
+    double max_gap_ms = 0.0;  // the loop's longest cycle gap before detection (stall)
+    double prev_t = -1.0;
+    int rises = 0;  // cycles in which the override rose while the backend reported a fault
+    int prev_override = -1;
+    for (const auto& c : log) {
+      const std::uint32_t flags = w.cnc_side ? c.cnc_flags : c.force_flags;
+      const Status st = w.cnc_side ? c.cnc_status : c.force_status;
+      if (c.t_s >= w.start_s) {
+        if (detect_s < 0 && prev_t >= 0) max_gap_ms = std::max(max_gap_ms, (c.t_s - prev_t) * 1000);
+        if (c.t_s < end_s + 0.2) seen |= flags;
+        if (detect_s < 0 && (flags & w.expect)) detect_s = c.t_s - w.start_s;
+        // Faulted = fault bits set (kStale without bits only means no new
+        // sample in this cycle: loop and node are not phase-locked).
+        const bool faulted = flags != 0 || st == Status::kFault || st == Status::kNotActive;
+        if (detect_s >= 0 && recover_s < 0 && faulted && prev_override >= 0 && c.override_pct > prev_override) {
+          ++rises;
+        }
+        if (c.t_s >= end_s && recover_s < 0) {
+          ok_run = faulted ? 0 : ok_run + 1;
+          if (ok_run == 1) first_ok_s = c.t_s;
+          if (ok_run >= 10) recover_s = first_ok_s - end_s;  // first of 10 fault-free cycles in a row
+        }
+      }
+      prev_override = c.override_pct;
+      prev_t = c.t_s;
+    }
+    std::printf("HIL-TIMING fault %-15s detected after %6.1f ms (bound %3.0f + slack), recovered %6.1f ms after "
+                "it ended, flags 0x%03x, override rises while faulted: %d, loop stall before detection %.1f ms\n",
+                w.name, detect_s * 1000, w.limit_ms, recover_s * 1000, seen, rises, max_gap_ms);
+    EXPECT_GE(detect_s, 0.0) << w.name << " not detected";
+    EXPECT_LE(detect_s * 1000, w.limit_ms + max_gap_ms + slack_ms) << w.name;
+    EXPECT_GE(recover_s, 0.0) << w.name << " did not recover";
+    EXPECT_LE(recover_s, 0.200) << w.name;
+    EXPECT_EQ(rises, 0) << w.name << ": override rose during the fault";
+  }
+  std::printf("HIL-TIMING force source: accepted %llu, rejected %llu, lost %llu, timeouts %llu, budget hits %llu\n",
+              static_cast<unsigned long long>(force.stats().frames_accepted),
+              static_cast<unsigned long long>(force.stats().rejected_total()),
+              static_cast<unsigned long long>(force.stats().frames_lost),
+              static_cast<unsigned long long>(force.stats().stream_timeouts),
+              static_cast<unsigned long long>(force.stats().rx_budget_hits));
+}
+
+}  // namespace
+}  // namespace cncfnn::hal

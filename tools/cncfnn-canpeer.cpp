@@ -1,0 +1,171 @@
+// cncfnn-canpeer: the dynamometer node and the FANUC gateway on a CAN bus,
+// driven by a simulated machine in real time, with scheduled fault injection
+// (docs/can-protocol.md, "Bus peer").
+//
+//   cncfnn-canpeer --interface vcan0 --duration 10
+//       --fault silent,start=3,duration=0.5 --fault drop,start=5,duration=1,share=0.3
+
+#include <CLI/CLI.hpp>
+#include <pthread.h>
+#include <sched.h>
+#include <sys/mman.h>
+#include <time.h>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "sim/can_bus_peer.hpp"
+
+namespace {
+
+using cncfnn::sim::FaultWindow;
+using cncfnn::sim::PeerFault;
+using cncfnn::sim::PeerNode;
+
+std::atomic<bool> g_stop{false};
+void on_signal(int) { g_stop = true; }
+
+std::int64_t monotonic_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
+}
+
+// "KIND,key=value,..." -> FaultWindow; throws with the offending text.
+FaultWindow parse_fault(const std::string& spec) {
+  static const std::map<std::string, PeerFault> kinds = {
+      {"drop", PeerFault::kDrop},          {"delay", PeerFault::kDelay},
+      {"corrupt-crc", PeerFault::kCorruptCrc}, {"freeze-counter", PeerFault::kFreezeCounter},
+      {"silent", PeerFault::kSilent},      {"babble", PeerFault::kBabble},
+      {"out-of-range", PeerFault::kOutOfRange}};
+  std::stringstream ss(spec);
+  std::string item;
+  std::getline(ss, item, ',');
+  const auto kind = kinds.find(item);
+  if (kind == kinds.end()) {
+    throw std::invalid_argument("--fault '" + spec + "': unknown kind '" + item +
+                                "' (drop, delay, corrupt-crc, freeze-counter, silent, babble, out-of-range)");
+  }
+  FaultWindow f;
+  f.kind = kind->second;
+  bool have_start = false;
+  bool have_duration = false;
+  while (std::getline(ss, item, ',')) {
+    const auto eq = item.find('=');
+    if (eq == std::string::npos) throw std::invalid_argument("--fault '" + spec + "': '" + item + "' is not key=value");
+    const std::string key = item.substr(0, eq);
+    const std::string value = item.substr(eq + 1);
+    try {
+      if (key == "start") {
+        f.start_s = std::stod(value);
+        have_start = true;
+      } else if (key == "duration") {
+        f.duration_s = std::stod(value);
+        have_duration = true;
+      } else if (key == "node") {
+        if (value == "dynamometer") {
+          f.node = PeerNode::kDynamometer;
+        } else if (value == "gateway") {
+          f.node = PeerNode::kGateway;
+        } else {
+          throw std::invalid_argument("node must be dynamometer or gateway");
+        }
+      } else if (key == "share") {
+        f.drop_share = std::stod(value);
+      } else if (key == "delay") {
+        f.delay_s = std::stod(value);
+      } else if (key == "id") {
+        f.babble_id = static_cast<std::uint32_t>(std::stoul(value, nullptr, 0));
+      } else if (key == "rate") {
+        f.babble_frames_per_ms = std::stoi(value);
+      } else {
+        throw std::invalid_argument("unknown key (start, duration, node, share, delay, id, rate)");
+      }
+    } catch (const std::exception& e) {
+      throw std::invalid_argument("--fault '" + spec + "': " + key + " = '" + value + "': " + e.what());
+    }
+  }
+  if (!have_start || !have_duration) throw std::invalid_argument("--fault '" + spec + "': needs start= and duration=");
+  return f;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"cncfnn CAN bus peer: dynamometer node and FANUC gateway with fault injection"};
+  cncfnn::sim::CanPeerConfig config;
+  double duration_s = 0.0;
+  std::vector<std::string> fault_specs;
+  int rt_priority = 0;
+  std::int64_t start_at_ns = 0;
+  app.add_option("--interface", config.bus.interface, "CAN interface")->capture_default_str();
+  app.add_option("--duration", duration_s, "seconds to run, 0 = until SIGINT/SIGTERM")->capture_default_str();
+  app.add_option("--force-rate", config.force_rate_hz, "force frames per second")->capture_default_str();
+  app.add_option("--status-period", config.status_period_s, "s between CNC status frames")->capture_default_str();
+  app.add_option("--seed", config.seed, "random seed (drop fault, babble)")->capture_default_str();
+  app.add_option("--fault", fault_specs, "KIND,start=S,duration=S[,node=dynamometer|gateway][,share=][,delay=][,id=][,rate=]");
+  app.add_option("--rt-priority", rt_priority, "SCHED_FIFO priority (0 = normal scheduling)")->capture_default_str();
+  app.add_option("--start-at-ns", start_at_ns,
+                 "CLOCK_MONOTONIC time (ns) that is t = 0 of the fault schedule (default: now); lets a test share the clock");
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    std::vector<FaultWindow> faults;
+    for (const auto& s : fault_specs) faults.push_back(parse_fault(s));
+    cncfnn::sim::ProfilePlant plant(cncfnn::sim::ProfilePlant::Params{});
+    cncfnn::sim::CanBusPeer peer(config, plant, faults);
+    peer.open();
+    if (rt_priority > 0) {
+      sched_param sp{};
+      sp.sched_priority = rt_priority;
+      if (const int e = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp); e != 0) {
+        std::fprintf(stderr, "canpeer: warning: SCHED_FIFO %d not permitted (%s), running with normal scheduling\n",
+                     rt_priority, std::strerror(e));
+      }
+      if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
+        std::fprintf(stderr, "canpeer: warning: mlockall failed (%s)\n", std::strerror(errno));
+      }
+    }
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    std::fprintf(stderr, "canpeer: running on %s, %zu fault window(s)\n", config.bus.interface.c_str(), faults.size());
+    const std::int64_t start = start_at_ns > 0 ? start_at_ns : monotonic_ns();
+    timespec next{};
+    next.tv_sec = static_cast<time_t>(start / 1000000000);
+    next.tv_nsec = static_cast<long>(start % 1000000000);
+    clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
+    while (!g_stop) {
+      const std::int64_t t = monotonic_ns() - start;
+      if (duration_s > 0.0 && t >= static_cast<std::int64_t>(duration_s * 1e9)) break;
+      peer.step(t);
+      next.tv_nsec += 1000000;
+      if (next.tv_nsec >= 1000000000) {
+        next.tv_nsec -= 1000000000;
+        ++next.tv_sec;
+      }
+      clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
+    }
+    const auto& s = peer.stats();
+    std::printf(
+        "canpeer: force_sent=%llu status_sent=%llu heartbeats_sent=%llu dropped=%llu delayed=%llu corrupted=%llu "
+        "babble_sent=%llu send_failed=%llu commands_ok=%llu commands_rejected=%llu command_timeouts=%llu "
+        "last_command_pct=%d applied_override_pct=%d\n",
+        static_cast<unsigned long long>(s.force_sent), static_cast<unsigned long long>(s.status_sent),
+        static_cast<unsigned long long>(s.heartbeats_sent), static_cast<unsigned long long>(s.dropped),
+        static_cast<unsigned long long>(s.delayed), static_cast<unsigned long long>(s.corrupted),
+        static_cast<unsigned long long>(s.babble_sent), static_cast<unsigned long long>(s.send_failed),
+        static_cast<unsigned long long>(s.commands_ok), static_cast<unsigned long long>(s.commands_rejected),
+        static_cast<unsigned long long>(s.command_timeouts), s.last_command_pct, plant.applied_override_pct());
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "cncfnn-canpeer: %s\n", e.what());
+    return 2;
+  }
+}
