@@ -1,0 +1,120 @@
+// The bus peer's stand-in machine (FANUC timing, force profile) and its fault
+// schedule, without a socket (frames that cannot be sent are counted).
+
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+#include <string>
+
+#include "sim/can_bus_peer.hpp"
+
+namespace cncfnn::sim {
+namespace {
+
+constexpr std::int64_t kMs = 1000000;
+
+TEST(CanPeerPlant, OverrideIsLatchedOnlyAtThePmcScan) {
+  ProfilePlant plant(ProfilePlant::Params{});
+  plant.advance_to(9 * kMs);  // scans at 1 ms (first step), 8 ms, then every 8 ms
+  plant.command(50, false);
+  plant.advance_to(15 * kMs);
+  EXPECT_EQ(plant.applied_override_pct(), 100);
+  plant.advance_to(16 * kMs);  // next scan
+  EXPECT_EQ(plant.applied_override_pct(), 50);
+}
+
+TEST(CanPeerPlant, FeedFollowsAfterDeadTimeWithFirstOrderLag) {
+  ProfilePlant::Params p;
+  ProfilePlant plant(p);
+  plant.advance_to(20 * kMs);
+  EXPECT_EQ(plant.actual_feed_mm_per_min(), 0.0);  // still inside the 20 ms dead time
+  plant.advance_to(121 * kMs);                     // dead time + one time constant
+  EXPECT_NEAR(plant.actual_feed_mm_per_min(), 240.0 * (1.0 - std::exp(-1.0)), 3.0);
+  plant.advance_to(2000 * kMs);
+  EXPECT_NEAR(plant.actual_feed_mm_per_min(), 240.0, 0.01);
+}
+
+TEST(CanPeerPlant, MeanForceIs750NAtFullFeedAndDoublesInTheDepthStep) {
+  ProfilePlant plant(ProfilePlant::Params{});
+  auto mean_fx = [&](std::int64_t from_ms) {
+    double sum = 0.0;
+    for (std::int64_t t = from_ms; t < from_ms + 100; ++t) {  // 8 tooth periods of 12.5 ms
+      plant.advance_to(t * kMs);
+      double fx, fy, fz;
+      plant.force_n(fx, fy, fz);
+      sum += fx;
+    }
+    return sum / 100.0;
+  };
+  EXPECT_NEAR(mean_fx(1500), 750.0, 5.0);
+  EXPECT_NEAR(mean_fx(3000), 1500.0, 10.0);
+}
+
+TEST(CanPeerPlant, FeedHoldStopsTheFeed) {
+  ProfilePlant plant(ProfilePlant::Params{});
+  plant.advance_to(1000 * kMs);
+  plant.command(100, true);
+  plant.advance_to(2000 * kMs);
+  EXPECT_TRUE(plant.feed_hold());
+  EXPECT_LT(plant.actual_feed_mm_per_min(), 0.1);
+}
+
+CanPeerConfig peer_config() {
+  CanPeerConfig c;
+  c.bus.interface = "vcan0";
+  return c;
+}
+
+TEST(CanPeer, SilentWindowSendsNothingForItsDuration) {
+  ProfilePlant plant(ProfilePlant::Params{});
+  FaultWindow w;
+  w.kind = PeerFault::kSilent;
+  w.start_s = 0.1;
+  w.duration_s = 0.2;
+  CanBusPeer peer(peer_config(), plant, {w});
+  for (std::int64_t t = 1; t <= 500; ++t) peer.step(t * kMs);
+  // 500 force frames due; the 200 of the dynamometer's silent window and its 2 heartbeats are dropped.
+  EXPECT_EQ(peer.stats().force_sent, 500u);
+  EXPECT_EQ(peer.stats().dropped, 202u);
+  // No socket: every frame that was not dropped failed to send, and is counted.
+  EXPECT_EQ(peer.stats().send_failed,
+            peer.stats().force_sent + peer.stats().status_sent + peer.stats().heartbeats_sent - 202u);
+}
+
+TEST(CanPeer, DropWindowDropsAboutTheShare) {
+  ProfilePlant plant(ProfilePlant::Params{});
+  FaultWindow w;
+  w.kind = PeerFault::kDrop;
+  w.start_s = 0.0;
+  w.duration_s = 10.0;
+  w.drop_share = 0.3;
+  CanBusPeer peer(peer_config(), plant, {w});
+  for (std::int64_t t = 1; t <= 5000; ++t) peer.step(t * kMs);
+  const double share = static_cast<double>(peer.stats().dropped) / (peer.stats().force_sent + 50);
+  EXPECT_NEAR(share, 0.3, 0.03);
+}
+
+TEST(CanPeer, BadFaultWindowIsRejectedWithItsIndex) {
+  ProfilePlant plant(ProfilePlant::Params{});
+  FaultWindow w;
+  w.kind = PeerFault::kDrop;
+  w.start_s = 1.0;
+  w.duration_s = 1.0;
+  w.drop_share = 1.5;
+  try {
+    CanBusPeer peer(peer_config(), plant, {FaultWindow{PeerFault::kSilent, PeerNode::kGateway, 0, 1}, w});
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), "peer.faults[1].drop_share = 1.500000: must be in [0, 1]");
+  }
+}
+
+TEST(CanPeer, BadBusConfigIsRejectedByTheSameValidation) {
+  ProfilePlant plant(ProfilePlant::Params{});
+  CanPeerConfig c = peer_config();
+  c.bus.force_id = 0x900;
+  EXPECT_THROW(CanBusPeer(c, plant, {}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace cncfnn::sim
