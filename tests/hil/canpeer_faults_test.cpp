@@ -112,6 +112,7 @@ TEST(CanPeerHil, LoopRegulatesAndEveryInjectedFaultIsDetectedAndRecovered) {
   double override_pct = 100.0;
   double fx_filtered = 0.0;
   bool have_force = false;
+  std::int64_t last_good_ns = 0;
   const double ki = 0.5;  // %/(N s): crossover about 4 rad/s on 7.5 N/%
   ForceBlock block;
   CncState state;
@@ -126,9 +127,14 @@ TEST(CanPeerHil, LoopRegulatesAndEveryInjectedFaultIsDetectedAndRecovered) {
     if (block.count > 0) fx /= static_cast<double>(block.count);
     const bool good = fs == Status::kOk && cs == Status::kOk;
     if (good) {
-      fx_filtered = have_force ? fx_filtered + (fx - fx_filtered) * (1.0 / 25.0) : fx;
+      // Integrate over the real elapsed time: cycles lost to emulation stalls
+      // must not slow the controller down (capped so a stall is not a jump).
+      const double dt_s = have_force ? std::min(static_cast<double>(now - last_good_ns) / kS, 0.02) : 0.001;
+      const double alpha = std::min(1.0, dt_s / 0.025);  // 25 ms low-pass over the tooth ripple
+      fx_filtered = have_force ? fx_filtered + (fx - fx_filtered) * alpha : fx;
       have_force = true;
-      override_pct = std::clamp(override_pct + ki * (kReferenceN - fx_filtered) * 0.001, 10.0, 150.0);
+      last_good_ns = now;
+      override_pct = std::clamp(override_pct + ki * (kReferenceN - fx_filtered) * dt_s, 10.0, 150.0);
     }
     // On any fault: hold (never raise). The daemon's supervisor does more.
     const int cmd = static_cast<int>(std::lround(override_pct));
