@@ -21,13 +21,6 @@ endfunction()
 
 cncfnn_add_hil_test(hil.socketcan_vcan $<TARGET_FILE:hil_socketcan_vcan>)
 
-# The runner's result channel carries the command's own exit status.
-add_test(NAME hil.runner_passes_exit_status
-         COMMAND ${CNCFNN_HIL_RUNNER} --timeout 120 -- sh -c "ip link show vcan0 >/dev/null && exit 7")
-set_tests_properties(hil.runner_passes_exit_status PROPERTIES LABELS hil TIMEOUT 300
-                     PASS_REGULAR_EXPRESSION "hil: finished rc=7 in" RESOURCE_LOCK cncfnn_hil_vm
-                     SKIP_REGULAR_EXPRESSION "SKIPPED because CNCFNN_HIL_SKIP=1")
-
 # Closed loop against the bus peer process with every fault kind injected.
 add_executable(hil_canpeer_faults canpeer_faults_test.cpp)
 target_link_libraries(hil_canpeer_faults PRIVATE cncfnn_hal_socketcan GTest::gtest_main)
@@ -36,3 +29,13 @@ target_compile_definitions(hil_canpeer_faults PRIVATE CNCFNN_CANPEER_PATH="$<TAR
 add_dependencies(hil_canpeer_faults cncfnn-canpeer)
 cncfnn_set_warnings(hil_canpeer_faults)
 cncfnn_add_hil_test(hil.canpeer_faults $<TARGET_FILE:hil_canpeer_faults>)
+
+# The host-with-CAN path: inside the VM the kernel has CAN, so the runner
+# started there must detect it and run the command directly (unshare -n);
+# both runners must pass the command's own exit status (5) back.
+add_test(NAME hil.runner_host_mode
+         COMMAND ${CNCFNN_HIL_RUNNER} --timeout 120 -- ${CNCFNN_HIL_RUNNER} -- sh -c "ip link show vcan0 >/dev/null && exit 5")
+set_tests_properties(hil.runner_host_mode PROPERTIES LABELS hil TIMEOUT 300
+                     PASS_REGULAR_EXPRESSION "mode=host .*finished rc=5 in.*mode=vm.*finished rc=5 in"
+                     RESOURCE_LOCK cncfnn_hil_vm
+                     SKIP_REGULAR_EXPRESSION "SKIPPED because CNCFNN_HIL_SKIP=1")

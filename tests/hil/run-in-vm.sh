@@ -82,12 +82,13 @@ if [[ "$mode" == host ]] || { [[ "$mode" == auto ]] && host_has_can; }; then
 fi
 
 # ------------------------------------------------------------ kernel cache
-for tool in qemu-system-x86_64 busybox cpio dpkg apt-get modinfo flock timeout; do
+for tool in qemu-system-x86_64 busybox cpio dpkg apt-get modinfo flock timeout xz ldd od; do
   command -v "$tool" >/dev/null || die_infra "'$tool' not found (scripts/install-deps.sh installs it)"
 done
 busybox_bin=$(command -v busybox)
-file -L "$busybox_bin" 2>/dev/null | grep -q 'statically linked' ||
-  die_infra "$busybox_bin is not static: install busybox-static"
+if ldd "$busybox_bin" >/dev/null 2>&1; then  # ldd fails on a static binary
+  die_infra "$busybox_bin is dynamically linked: install busybox-static"
+fi
 
 cache=${CNCFNN_HIL_CACHE:-${XDG_CACHE_HOME:-$HOME/.cache}/cncfnn-hil}
 mkdir -p "$cache"
@@ -132,7 +133,8 @@ prepare_kernel() {
   local t0 work
   t0=$(now_s)
   work=$(mktemp -d "${TMPDIR:-/tmp}/cncfnn-hil-prep.XXXXXX")
-  chmod 755 "$work"  # apt's _apt user downloads into it
+  chmod 755 "$work"
+  chown _apt "$work" 2>/dev/null || true  # apt's _apt user downloads into it
   (cd "$work" && apt-get download "$pkg" >/dev/null) || { rm -rf "$work"; die_infra "apt-get download $pkg failed"; }
   dpkg -x "$work"/*.deb "$work/x" || { rm -rf "$work"; die_infra "dpkg -x of $pkg failed"; }
   mkdir -p "$work/k/modules"
@@ -152,7 +154,7 @@ prepare_kernel() {
   # SIGPIPE would fail the pipeline under pipefail)
   if [[ -n "$off" ]] &&
     xz -dc --single-stream < <(tail -c +"$((off + 1))" "$work/k/vmlinuz") >"$work/k/vmlinux" 2>/dev/null &&
-    file "$work/k/vmlinux" | grep -q ELF; then
+    [[ $(head -c 4 "$work/k/vmlinux" | od -An -tx1 | tr -d ' \n') == 7f454c46 ]]; then
     :
   else
     rm -f "$work/k/vmlinux"
@@ -259,6 +261,7 @@ boot_once() {  # sets run_rc (command status) or returns 1 on infrastructure fai
     -virtfs "local,path=$out,mount_tag=hilout,security_model=none,multidevs=remap" \
     >"$tmp/qemu.log" 2>&1 &
   qpid=$!
+  current_qpid=$qpid
   # Boot watchdog: a guest that does not reach init in time is killed and retried.
   while kill -0 "$qpid" 2>/dev/null; do
     if [[ -z "$booted" ]] && tr -d '\r' <"$tmp/console.log" 2>/dev/null | grep -q "CNCFNN-HIL-BOOTED-$nonce"; then
@@ -275,6 +278,7 @@ boot_once() {  # sets run_rc (command status) or returns 1 on infrastructure fai
   wait "$qpid"
   qrc=$?
   set -e
+  current_qpid=""
   local log
   log=$(tr -d '\r' <"$tmp/console.log" 2>/dev/null || true)
   # Everything the guest printed between the markers is the command's output.
@@ -302,6 +306,10 @@ boot_once() {  # sets run_rc (command status) or returns 1 on infrastructure fai
 
 cmd=("$@")
 run_rc=""
+current_qpid=""
+# If ctest's timeout or a signal ends this script, take the VM down with it.
+trap '[[ -n "$current_qpid" ]] && kill "$current_qpid" 2>/dev/null; exit 130' INT TERM
+trap '[[ -n "$current_qpid" ]] && kill "$current_qpid" 2>/dev/null || true' EXIT
 if ! boot_once; then
   say "retrying once with a fresh VM"
   boot_once || die_infra "the VM gave no result twice (see the console tails above)"
