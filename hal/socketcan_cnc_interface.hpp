@@ -17,7 +17,6 @@
 #include "hal/can_rx_stream.hpp"
 #include "hal/cnc_interface.hpp"
 #include "hal/socketcan_config.hpp"
-#include "hal/socketcan_force_source.hpp"
 #include "hal/socketcan_socket.hpp"
 #include "hal/socketcan_stats.hpp"
 

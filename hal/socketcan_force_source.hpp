@@ -22,12 +22,6 @@
 
 namespace cncfnn::hal {
 
-/// One received frame, data or error frame.
-struct CanRxEntry {
-  can::Frame frame;
-  bool error_frame = false;
-};
-
 class SocketCanForceSource final : public ForceSource {
  public:
   /// Throws std::invalid_argument on an invalid config.

@@ -12,6 +12,12 @@
 
 namespace cncfnn::hal {
 
+/// One received frame, data or error frame (what a backend's read() drains).
+struct CanRxEntry {
+  can::Frame frame;
+  bool error_frame = false;
+};
+
 class CanSocket {
  public:
   CanSocket() = default;
