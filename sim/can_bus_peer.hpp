@@ -38,7 +38,8 @@ class PeerPlant {
 /// (override and feed hold latched once per 8 ms PMC scan, 20 ms drive dead
 /// time, 100 ms first-order feed lag), mean cutting force proportional to the
 /// actual feed and to the axial depth (which doubles between 2 s and 4 s, as
-/// in Zhou et al.'s varying-depth test), plus a tooth-passing ripple.
+/// in Zhou et al.'s varying-depth test), plus a tooth-passing ripple at
+/// 40 Hz.
 class ProfilePlant final : public PeerPlant {
  public:
   struct Params {
@@ -47,7 +48,7 @@ class ProfilePlant final : public PeerPlant {
     double depth_step_start_s = 2.0;
     double depth_step_end_s = 4.0;
     double depth_step_factor = 2.0;
-    double tooth_frequency_hz = 80.0;  ///< 1200 rpm, 4 teeth
+    double tooth_frequency_hz = 40.0;  ///< 1200 rpm, 2 teeth (the simulator's default scenario)
     double ripple_share = 0.3;
     double pmc_scan_s = 0.008;
     double drive_dead_time_s = 0.020;

@@ -105,6 +105,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> fault_specs;
   int rt_priority = 0;
   std::int64_t start_at_ns = 0;
+  cncfnn::sim::ProfilePlant::Params plant_params;
   app.add_option("--interface", config.bus.interface, "CAN interface")->capture_default_str();
   app.add_option("--duration", duration_s, "seconds to run, 0 = until SIGINT/SIGTERM")->capture_default_str();
   app.add_option("--force-rate", config.force_rate_hz, "force frames per second")->capture_default_str();
@@ -114,12 +115,19 @@ int main(int argc, char** argv) {
   app.add_option("--rt-priority", rt_priority, "SCHED_FIFO priority (0 = normal scheduling)")->capture_default_str();
   app.add_option("--start-at-ns", start_at_ns,
                  "CLOCK_MONOTONIC time (ns) that is t = 0 of the fault schedule (default: now); lets a test share the clock");
+  app.add_option("--feed", plant_params.programmed_feed_mm_per_min, "programmed feed F, mm/min")->capture_default_str();
+  app.add_option("--force-per-feed", plant_params.force_n_per_mm_per_min, "mean force per mm/min at nominal depth, N")
+      ->capture_default_str();
+  app.add_option("--depth-step-start", plant_params.depth_step_start_s, "s")->capture_default_str();
+  app.add_option("--depth-step-end", plant_params.depth_step_end_s, "s")->capture_default_str();
+  app.add_option("--depth-step-factor", plant_params.depth_step_factor, "force factor in the step")->capture_default_str();
+  app.add_option("--tooth-hz", plant_params.tooth_frequency_hz, "tooth-passing frequency, Hz")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   try {
     std::vector<FaultWindow> faults;
     for (const auto& s : fault_specs) faults.push_back(parse_fault(s));
-    cncfnn::sim::ProfilePlant plant(cncfnn::sim::ProfilePlant::Params{});
+    cncfnn::sim::ProfilePlant plant(plant_params);
     cncfnn::sim::CanBusPeer peer(config, plant, faults);
     peer.open();
     if (rt_priority > 0) {

@@ -38,7 +38,7 @@ TEST(CanPeerPlant, MeanForceIs750NAtFullFeedAndDoublesInTheDepthStep) {
   ProfilePlant plant(ProfilePlant::Params{});
   auto mean_fx = [&](std::int64_t from_ms) {
     double sum = 0.0;
-    for (std::int64_t t = from_ms; t < from_ms + 100; ++t) {  // 8 tooth periods of 12.5 ms
+    for (std::int64_t t = from_ms; t < from_ms + 100; ++t) {  // 4 tooth periods of 25 ms
       plant.advance_to(t * kMs);
       double fx, fy, fz;
       plant.force_n(fx, fy, fz);
