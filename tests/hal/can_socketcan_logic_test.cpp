@@ -9,6 +9,7 @@
 #include <atomic>
 #include <cstdlib>
 #include <new>
+#include <random>
 #include <vector>
 
 #include "hal/socketcan_cnc_interface.hpp"
@@ -240,6 +241,63 @@ TEST_F(ForceSourceLogic, ProcessAllocatesNothing) {
     (void)src_.process(frames, i * kMs, block_);
   }
   EXPECT_EQ(g_allocations.load(), before);
+}
+
+TEST(ForceSourceFuzz, RandomFrameStreamsAreAllAccountedFor) {
+  // Random mixtures of valid, corrupted and garbage frames on both IDs: no
+  // crash, and every frame is either accepted or counted under one reason.
+  std::mt19937 rng(2026);
+  std::uniform_int_distribution<int> byte(0, 255);
+  std::uniform_int_distribution<int> kind(0, 9);
+  SocketCanForceSource src{SocketCanConfig{}};
+  src.activate_without_socket(0);
+  ForceBlock block;
+  std::uint8_t fc = 0;
+  std::uint8_t hc = 0;
+  std::uint64_t total = 0;
+  std::vector<CanRxEntry> frames;
+  for (int cycle = 1; cycle <= 20000; ++cycle) {
+    frames.clear();
+    const int n = kind(rng) % 4;
+    for (int i = 0; i < n; ++i) {
+      can::Frame f;
+      switch (kind(rng)) {
+        case 0: case 1: case 2: case 3:
+          f = force(fc);
+          fc = can::next_counter(fc);
+          break;
+        case 4:
+          f = heartbeat(hc);
+          hc = can::next_counter(hc);
+          break;
+        case 5:  // one random bit flipped
+          f = force(fc);
+          f.data[static_cast<std::size_t>(byte(rng) % 8)] ^= static_cast<std::uint8_t>(1u << (byte(rng) % 8));
+          break;
+        case 6:  // truncated
+          f = force(fc);
+          f.dlc = static_cast<std::uint8_t>(byte(rng) % 8);
+          break;
+        default:  // garbage on one of the two IDs
+          f.id = (byte(rng) & 1) ? 0x110 : 0x710;
+          f.dlc = static_cast<std::uint8_t>(byte(rng) % 9);
+          for (auto& b : f.data) b = static_cast<std::uint8_t>(byte(rng));
+          break;
+      }
+      frames.push_back(data(f));
+    }
+    total += frames.size();
+    const Status st = src.process(frames, cycle * kMs, block);
+    ASSERT_LE(block.count, kMaxForceSamplesPerBlock);
+    if (st == Status::kOk) {
+      ASSERT_EQ(block.fault_flags, 0u);
+    }
+  }
+  const SocketCanStats& s = src.stats();
+  EXPECT_EQ(s.frames_accepted + s.rejected_total() + s.node_not_ready + s.wrong_node + s.unexpected_id, total);
+  EXPECT_GT(s.rejected[static_cast<std::size_t>(can::DecodeError::kCrc)], 0u);
+  EXPECT_GT(s.rejected[static_cast<std::size_t>(can::DecodeError::kLayout)], 0u);
+  EXPECT_GT(s.frames_accepted, total / 3);
 }
 
 // ------------------------------------------------------------- CNC side
