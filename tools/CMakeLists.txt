@@ -1,6 +1,10 @@
-# tools targets
+find_package(CLI11 CONFIG QUIET)
 
-find_package(CLI11 QUIET)
+add_executable(fnnctl fnnctl.cpp)
+target_link_libraries(fnnctl PRIVATE cncfnn_core cncfnn_model_store)
+cncfnn_set_warnings(fnnctl)
+
+# CAN bus peer (dynamometer node + FANUC gateway) for HIL tests.
 add_executable(cncfnn-canpeer cncfnn-canpeer.cpp)
 target_link_libraries(cncfnn-canpeer PRIVATE cncfnn_can_peer)
 if(TARGET CLI11::CLI11)
