@@ -141,7 +141,7 @@ prepare_kernel() {
   cp "$work"/x/boot/vmlinuz-* "$work/k/vmlinuz"
   local mroot order m f
   mroot=$(ls -d "$work"/x/lib/modules/*)
-  order=$(resolve_modules "$mroot")
+  order=$(resolve_modules "$mroot") || die_infra "resolving the modules of $pkg failed"
   for m in $order; do
     f=$(find "$mroot" -name "$m.ko" -o -name "$m.ko.xz" | head -n 1)
     case "$f" in *.xz) xz -dc "$f" >"$work/k/modules/$m.ko" ;; *) cp "$f" "$work/k/modules/$m.ko" ;; esac
@@ -166,7 +166,8 @@ prepare_kernel() {
   say "kernel ready in $(elapsed "$t0") s ($(du -sh "$kdir" | cut -f1))"
 }
 
-[[ -f "$kdir/.complete" ]] || prepare_kernel
+# (not "|| prepare_kernel": errexit does not apply inside a function on the left of ||)
+if [[ ! -f "$kdir/.complete" ]]; then prepare_kernel; fi
 # Keep only the current kernel in the cache.
 for old in "$cache"/linux-image-*; do [[ "$old" == "$kdir" ]] || rm -rf "$old"; done
 flock -u 9
