@@ -295,12 +295,19 @@ TEST(SocketCanVcan, SilentStreamIsDetectedWithinTimeoutPlusTwoPeriods) {
   std::size_t samples = 0;
   int gaps_while_streaming = 0;  // the emulated node thread was late by > 5 ms
   bool stale_before = false;
+  double max_gap_after_done_ms = 0.0;  // the loop's own stall once the node stopped
+  std::int64_t prev_cycle = 0;
   timespec next{};
   clock_gettime(CLOCK_MONOTONIC, &next);
   const std::int64_t end = now_ns() + 5000 * kMs;
   while (now_ns() < end) {
     const bool finished = done.load();
-    const Status s = src.read(now_ns(), b);
+    const std::int64_t cycle = now_ns();
+    if (finished && prev_cycle > 0) {
+      max_gap_after_done_ms = std::max(max_gap_after_done_ms, static_cast<double>(cycle - prev_cycle) / kMs);
+    }
+    prev_cycle = cycle;
+    const Status s = src.read(cycle, b);
     samples += b.count;
     const bool stale = s == Status::kStale && (b.fault_flags & kSensorFaultStale);
     if (stale && finished) {
@@ -316,11 +323,12 @@ TEST(SocketCanVcan, SilentStreamIsDetectedWithinTimeoutPlusTwoPeriods) {
   ASSERT_GT(detected, 0) << "never detected";
   const double after_ms = static_cast<double>(detected - last_sent.load()) / kMs;
   std::printf("HIL-TIMING stale detection %.2f ms after the last frame (timeout 5 ms, 1 ms loop); "
-              "%zu samples, %d stale gaps while streaming\n",
-              after_ms, samples, gaps_while_streaming);
+              "%zu samples, %d stale gaps while streaming, loop stall %.1f ms\n",
+              after_ms, samples, gaps_while_streaming, max_gap_after_done_ms);
   EXPECT_GE(after_ms, 5.0);  // never before the timeout
-  // At most 2 loop periods after the timeout, plus slack for TCG emulation jitter.
-  EXPECT_LE(after_ms, 5.0 + 2.0 + 20.0);
+  // At most 2 loop periods after the timeout, plus the loop's own stall and
+  // 20 ms for the node thread's (TCG emulation on a shared host).
+  EXPECT_LE(after_ms, 5.0 + 2.0 + max_gap_after_done_ms + 20.0);
   EXPECT_GT(samples, 100u);
 }
 
