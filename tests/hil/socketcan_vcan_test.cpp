@@ -230,6 +230,19 @@ TEST(SocketCanVcan, CncInterfaceExchangesCommandAndStatus) {
   EXPECT_TRUE(handed_back);
 }
 
+TEST(SocketCanVcan, RefusedSendIsCountedAndReportedAsFault) {
+  SocketCanCncInterface cnc(config());
+  cnc.configure();
+  cnc.activate();
+  ASSERT_EQ(cnc.write(now_ns(), {100, false}), Status::kOk);
+  ASSERT_EQ(std::system("ip link set vcan0 down"), 0);  // the driver refuses frames (ENETDOWN)
+  const Status down = cnc.write(now_ns(), {100, false});
+  ASSERT_EQ(std::system("ip link set vcan0 up"), 0);
+  EXPECT_EQ(down, Status::kFault);
+  EXPECT_GE(cnc.stats().tx_failed, 1u);
+  EXPECT_EQ(cnc.write(now_ns(), {100, false}), Status::kOk);
+}
+
 TEST(SocketCanVcan, ErrorFramesOnTheBusAreReportedAndRecovered) {
   SocketCanForceSource src(config());
   src.configure();
