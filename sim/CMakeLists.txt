@@ -1,4 +1,28 @@
 # sim targets
+# cncfnn_sim: plant and instrument models (cutting force, Kistler 9257A,
+# charge amplifier, PCL-818HG, FANUC CNC), the machine that advances them
+# together, scenario files and the closed-loop runner.
+add_library(cncfnn_sim STATIC
+  ad_decoder.cpp
+  charge_amplifier.cpp
+  closed_loop_runner.cpp
+  run_metrics.cpp
+  run_report.cpp
+  cut_geometry.cpp
+  dynamometer.cpp
+  fanuc_cnc.cpp
+  machine_model.cpp
+  material.cpp
+  milling_force_model.cpp
+  pcl818hg.cpp
+  scenario.cpp
+  scenario_schema.cpp
+  second_order_filter.cpp
+)
+target_include_directories(cncfnn_sim PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(cncfnn_sim PUBLIC cncfnn_core cncfnn_config)
+target_compile_definitions(cncfnn_sim PRIVATE CNCFNN_SIM_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+cncfnn_set_warnings(cncfnn_sim)
 
 # cncfnn_can_peer: the CAN bus peer (dynamometer node + FANUC gateway) for the
 # HIL tests and tools/cncfnn-canpeer. Speaks the protocol of hal/can_protocol.
