@@ -31,3 +31,12 @@ add_library(cncfnn_sim_robot_experiment STATIC robot_tracking_experiment.cpp)
 target_include_directories(cncfnn_sim_robot_experiment PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cncfnn_sim_robot_experiment PUBLIC cncfnn_sim_two_link_robot cncfnn_core)
 cncfnn_set_warnings(cncfnn_sim_robot_experiment)
+
+# cncfnn_can_peer: the CAN bus peer (dynamometer node + FANUC gateway) for the
+# HIL tests and tools/cncfnn-canpeer. Speaks the protocol of hal/can_protocol.
+add_library(cncfnn_can_peer STATIC
+  can_bus_peer.cpp
+)
+target_include_directories(cncfnn_can_peer PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(cncfnn_can_peer PUBLIC cncfnn_hal_socketcan)
+cncfnn_set_warnings(cncfnn_can_peer)

@@ -14,3 +14,11 @@ cncfnn_set_warnings(cncfnn-leeteng)
 add_executable(cncfnn-robot cncfnn-robot.cpp)
 target_link_libraries(cncfnn-robot PRIVATE cncfnn_sim_robot_experiment)
 cncfnn_set_warnings(cncfnn-robot)
+
+# CAN bus peer (dynamometer node + FANUC gateway) for HIL tests.
+add_executable(cncfnn-canpeer cncfnn-canpeer.cpp)
+target_link_libraries(cncfnn-canpeer PRIVATE cncfnn_can_peer)
+if(TARGET CLI11::CLI11)
+  target_link_libraries(cncfnn-canpeer PRIVATE CLI11::CLI11)
+endif()
+cncfnn_set_warnings(cncfnn-canpeer)
