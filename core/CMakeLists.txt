@@ -23,6 +23,7 @@ target_sources(cncfnn_core PRIVATE
 )
 target_sources(cncfnn_core PRIVATE safety_supervisor.cpp)
 target_sources(cncfnn_core PRIVATE fnn5_membership.cpp lee_teng_network.cpp gain_phase_margin.cpp)
+target_sources(cncfnn_core PRIVATE
   riccati_lyapunov.cpp
   consequent_membership.cpp
   robust_neuro_fuzzy_controller.cpp
