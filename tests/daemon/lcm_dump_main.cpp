@@ -2,7 +2,9 @@
 // per-flag and per-controller-flag counts plus every 500th record.
 #include <cstdio>
 #include <cstdlib>
+#include <algorithm>
 #include <map>
+#include <vector>
 
 #include "tests/daemon/lcm_capture.hpp"
 
@@ -27,6 +29,13 @@ int main(int argc, char** argv) {
                   static_cast<long long>(st[i].msg.cycle), st[i].msg.wake_latency_ns / 1000,
                   st[i].msg.compute_ns / 1000, st[i].msg.mode);
     }
+  }
+  std::vector<int> compute;
+  for (const auto& x : st) compute.push_back(x.msg.compute_ns / 1000);
+  std::sort(compute.begin(), compute.end());
+  if (!compute.empty()) {
+    std::printf("compute us: p50 %d p99 %d max %d\n", compute[compute.size() / 2],
+                compute[compute.size() * 99 / 100], compute.back());
   }
   std::printf("%zu records, size %d bytes\n", st.size(), st.empty() ? 0 : st[0].size_bytes);
   for (auto [b, n] : ctrl_bits) std::printf("controller flag bit %d: %d records\n", b, n);
