@@ -115,6 +115,8 @@ void visit_fnn(ScenarioVisitor& v, core::FnnFeedControllerConfig& f) {
   v.number("error_rate_range_n_per_s", f.error_rate_range_n_per_s, Range::open_closed(0.0, 1e9), 1.0);
   v.number("output_gain_pct", f.output_gain_pct, Range::open_closed(0.0, 100.0), 1.0);
   v.number("feedback_error_gain_pct_per_n", f.feedback_error_gain_pct_per_n, Range::open_closed(0.0, 100.0), 1.0);
+  v.number("reference_time_constant_ms", f.reference_time_constant_s, Range::closed(0.0, 10000.0), kMs);
+  integer(v, "learning_delay_steps", f.learning_delay_steps, 0, core::kMaxLearningDelay);
   v.number("override_max_pct", f.override_max_pct, Range::open_closed(0.0, 254.0), 1.0);
   core::CombinedLearningConfig& l = f.learning_config;
   v.begin("learning");

@@ -1,2 +1,3 @@
 # tests for config/
 cncfnn_add_test(test_yaml_reader SOURCES yaml_reader_test.cpp LIBS cncfnn_config)
+cncfnn_add_test(test_model_store SOURCES model_store_test.cpp LIBS cncfnn_model_store)
