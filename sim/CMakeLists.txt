@@ -23,3 +23,20 @@ target_include_directories(cncfnn_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cncfnn_sim PUBLIC cncfnn_core cncfnn_config)
 target_compile_definitions(cncfnn_sim PRIVATE CNCFNN_SIM_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 cncfnn_set_warnings(cncfnn_sim)
+add_library(cncfnn_sim_two_link_robot STATIC two_link_robot.cpp)
+target_include_directories(cncfnn_sim_two_link_robot PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(cncfnn_sim_two_link_robot PUBLIC Eigen3::Eigen)
+cncfnn_set_warnings(cncfnn_sim_two_link_robot)
+add_library(cncfnn_sim_robot_experiment STATIC robot_tracking_experiment.cpp)
+target_include_directories(cncfnn_sim_robot_experiment PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(cncfnn_sim_robot_experiment PUBLIC cncfnn_sim_two_link_robot cncfnn_core)
+cncfnn_set_warnings(cncfnn_sim_robot_experiment)
+
+# cncfnn_can_peer: the CAN bus peer (dynamometer node + FANUC gateway) for the
+# HIL tests and tools/cncfnn-canpeer. Speaks the protocol of hal/can_protocol.
+add_library(cncfnn_can_peer STATIC
+  can_bus_peer.cpp
+)
+target_include_directories(cncfnn_can_peer PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(cncfnn_can_peer PUBLIC cncfnn_hal_socketcan)
+cncfnn_set_warnings(cncfnn_can_peer)
