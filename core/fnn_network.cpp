@@ -9,10 +9,11 @@ namespace cncfnn::core {
 
 FnnNetwork::FnnNetwork(const FnnShape& shape)
     : shape_(shape), rules_((shape.validate(), shape.rules())), params_(shape) {
-  if (shape.membership != MembershipKind::kGaussian) {
-    throw std::invalid_argument("FnnNetwork: membership '" +
-                                std::string(to_string(shape.membership)) +
-                                "' is not available in this network; use gaussian");
+  if (shape.membership == MembershipKind::kFnn5) {
+    // Evaluators only; their centre, sigma and weights come from params_ on use.
+    const std::vector<double> zero(kFnn5Components, 0.0);
+    fnn5_.assign(static_cast<std::size_t>(shape.inputs * shape.terms),
+                 Fnn5Membership(0.0, 1.0, Fnn5Membership::kDefaultComponentSigmaRatio, zero, 0.0));
   }
   const int n = shape_.inputs;
   int stride = 1;
@@ -45,6 +46,7 @@ void FnnNetwork::set_params(const FnnParams& params) {
   params_.sigma = params.sigma;
   params_.we = params.we;
   params_.wf = params.wf;
+  params_.w23 = params.w23;
 }
 
 int FnnNetwork::term_of_rule(int rule, int input) const noexcept {
@@ -79,7 +81,12 @@ const Eigen::VectorXd& FnnNetwork::forward(const Eigen::Ref<const Eigen::VectorX
   }
   // Layers C and D. The default shape (2 inputs x 7 terms, min) gets a
   // fixed-size kernel the compiler can unroll; the result is identical.
-  if (n == 2 && shape_.terms == 7 && shape_.tnorm == TNorm::kMin) {
+  if (shape_.membership == MembershipKind::kFnn5) {
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < shape_.terms; ++j) mu_(i, j) = fnn5_term(i, j).value(u_(i));
+    }
+    fire_rules();
+  } else if (n == 2 && shape_.terms == 7 && shape_.tnorm == TNorm::kMin) {
     memberships_and_rules_fixed<7>();
   } else {
     for (int j = 0; j < shape_.terms; ++j) mu_.col(j) = u_;
@@ -174,6 +181,7 @@ void FnnNetwork::backward(const Eigen::Ref<const Eigen::VectorXd>& dj_do,
   grad.wa.setZero();
   grad.centre.setZero();
   grad.sigma.setZero();
+  grad.w23.setZero();
   if (winner_takes_all_) return;  // p does not depend on the antecedents here
 
   // Layer E (corrected eq. 14): dJ/dd_l = (dJ/dp_l - sum_j dJ/dp_j p_j) / sum(d).
@@ -211,6 +219,25 @@ void FnnNetwork::backward(const Eigen::Ref<const Eigen::VectorXd>& dj_do,
     }
   }
   // Layers C and B.
+  if (shape_.membership == MembershipKind::kFnn5) {
+    Fnn5Gradient g;
+    for (int i = 0; i < n; ++i) {
+      double dj_du = 0.0;
+      for (int j = 0; j < t; ++j) {
+        const Fnn5Membership& term = fnn5_term(i, j);
+        term.gradient(u_(i), g);
+        const double dm = dmu_(i, j);
+        grad.centre(i, j) = dm * g.d_centre;
+        grad.sigma(i, j) = dm * g.d_sigma;
+        for (int k = 0; k < kFnn5Components; ++k) {
+          grad.w23(i * t + j, k) = dm * g.d_weights[static_cast<std::size_t>(k)];
+        }
+        dj_du += dm * term.derivative(u_(i));
+      }
+      grad.wa(i) = clamped_[static_cast<std::size_t>(i)] ? 0.0 : dj_du * x_used_(i);
+    }
+    return;
+  }
   for (int i = 0; i < n; ++i) {
     double dj_du = 0.0;
     for (int j = 0; j < t; ++j) {
@@ -223,6 +250,17 @@ void FnnNetwork::backward(const Eigen::Ref<const Eigen::VectorXd>& dj_do,
     }
     grad.wa(i) = clamped_[static_cast<std::size_t>(i)] ? 0.0 : dj_du * x_used_(i);
   }
+}
+
+Fnn5Membership& FnnNetwork::fnn5_term(int i, int j) noexcept {
+  Fnn5Membership& term = fnn5_[static_cast<std::size_t>(i * shape_.terms + j)];
+  term.set_centre(params_.centre(i, j));
+  term.set_sigma(params_.sigma(i, j));
+  auto w = term.weights();
+  for (int k = 0; k < kFnn5Components; ++k) {
+    w[static_cast<std::size_t>(k)] = params_.w23(i * shape_.terms + j, k);
+  }
+  return term;
 }
 
 }  // namespace cncfnn::core

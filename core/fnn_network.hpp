@@ -2,7 +2,8 @@
 // The seven-layer fuzzy neural network of Zhou, Li and Jin (2002), eqs. (3)-(9):
 //   A  x_i                                  inputs
 //   B  u_i = clamp(wa_i x_i, -U, U)         scaling (clamp: see below)
-//   C  mu_ij = exp(-(u_i - C_ij)^2 / s_ij^2) membership
+//   C  mu_ij = exp(-(u_i - C_ij)^2 / s_ij^2) membership (MembershipKind::kFnn5:
+//      Lee-Teng's expansion zeta + sum_k w23_ijk g_k(u_i), kExpansion form, zeta 0)
 //   D  d_l = min_i mu_{i,j_i(l)}  (or product)
 //   E  p_l = d_l / sum(d)                   normalisation
 //   F  f_k = sum_l We_kl p_l                singleton consequents
@@ -28,6 +29,7 @@
 
 #include <Eigen/Core>
 
+#include "core/fnn5_membership.hpp"
 #include "core/fnn_params.hpp"
 #include "core/fnn_shape.hpp"
 
@@ -88,6 +90,8 @@ class FnnNetwork {
   template <int kTerms>
   void memberships_and_rules_fixed() noexcept;
   void fire_nearest_rule() noexcept;
+  // FNN5 terms: copy centre, sigma and w23 of term (i, j) into its evaluator.
+  Fnn5Membership& fnn5_term(int i, int j) noexcept;
 
   FnnShape shape_;
   int rules_;
@@ -110,6 +114,7 @@ class FnnNetwork {
   Eigen::VectorXd gf_;           // dJ/df
   Eigen::VectorXd dp_;           // dJ/dp
   Eigen::MatrixXd dmu_;          // dJ/dmu
+  std::vector<Fnn5Membership> fnn5_;  // n T evaluators (kFnn5 only), synced from params_
 };
 
 }  // namespace cncfnn::core

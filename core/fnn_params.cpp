@@ -1,5 +1,7 @@
 #include "core/fnn_params.hpp"
 
+#include "core/fnn5_membership.hpp"
+
 namespace cncfnn::core {
 
 FnnParams::FnnParams(const FnnShape& shape)
@@ -7,11 +9,19 @@ FnnParams::FnnParams(const FnnShape& shape)
       centre(Eigen::MatrixXd::Zero(shape.inputs, shape.terms)),
       sigma(Eigen::MatrixXd::Zero(shape.inputs, shape.terms)),
       we(Eigen::MatrixXd::Zero(shape.outputs, shape.rules())),
-      wf(Eigen::VectorXd::Zero(shape.outputs)) {}
+      wf(Eigen::VectorXd::Zero(shape.outputs)) {
+  if (shape.membership == MembershipKind::kFnn5) {
+    w23.resize(static_cast<Eigen::Index>(shape.inputs) * shape.terms, kFnn5Components);
+    const Fnn5Membership gaussian(0.0, 1.0, kFnn5Components);
+    for (int k = 0; k < kFnn5Components; ++k) {
+      w23.col(k).setConstant(gaussian.weights()[static_cast<std::size_t>(k)]);
+    }
+  }
+}
 
 bool FnnParams::all_finite() const noexcept {
   return wa.allFinite() && centre.allFinite() && sigma.allFinite() && we.allFinite() &&
-         wf.allFinite();
+         wf.allFinite() && w23.allFinite();
 }
 
 void FnnParams::set_zero() noexcept {
@@ -20,13 +30,18 @@ void FnnParams::set_zero() noexcept {
   sigma.setZero();
   we.setZero();
   wf.setZero();
+  w23.setZero();
 }
 
 bool FnnParams::matches(const FnnShape& shape) const noexcept {
   return wa.size() == shape.inputs && centre.rows() == shape.inputs &&
          centre.cols() == shape.terms && sigma.rows() == shape.inputs &&
          sigma.cols() == shape.terms && we.rows() == shape.outputs &&
-         we.cols() == shape.rules() && wf.size() == shape.outputs;
+         we.cols() == shape.rules() && wf.size() == shape.outputs &&
+         (shape.membership == MembershipKind::kFnn5
+              ? w23.rows() == static_cast<Eigen::Index>(shape.inputs) * shape.terms &&
+                    w23.cols() == kFnn5Components
+              : w23.size() == 0);
 }
 
 }  // namespace cncfnn::core

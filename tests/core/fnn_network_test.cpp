@@ -317,3 +317,92 @@ TEST(FnnNetwork, RejectsParametersOfTheWrongSize) {
 
 }  // namespace
 }  // namespace cncfnn::core
+
+namespace cncfnn::core {
+namespace {
+
+/// FNN5 terms (Lee-Teng) inside the Zhou network: every analytic gradient,
+/// including the small-Gaussian weights w23, against central differences.
+void check_fnn5_gradients(TNorm tn, int n, int m, unsigned seed) {
+  std::mt19937 rng(seed);
+  FnnShape s = shape_of(n, n == 3 ? 5 : 7, m, tn);
+  s.membership = MembershipKind::kFnn5;
+  FnnParams params = random_params(s, rng);
+  ASSERT_EQ(params.w23.rows(), n * s.terms);
+  std::uniform_real_distribution<double> jitter(-0.15, 0.15);
+  for (Eigen::Index r = 0; r < params.w23.rows(); ++r) {
+    for (Eigen::Index k = 0; k < params.w23.cols(); ++k) params.w23(r, k) += jitter(rng);
+  }
+  FnnNetwork net(s, params);
+  std::uniform_real_distribution<double> ux(-4.5, 4.5);
+  Eigen::VectorXd c = Eigen::VectorXd::Random(m);
+  int checked = 0;
+  for (int trial = 0; trial < 6; ++trial) {
+    Eigen::VectorXd x(n);
+    for (int i = 0; i < n; ++i) x(i) = ux(rng);
+    net.forward(x);
+    FnnParams g(s);
+    net.backward(c, g);
+    auto cost = [&](double& param, double h) {
+      double sum = 0;
+      for (int k = 0; k < m; ++k) sum += c(k) * numeric_derivative(net, x, k, param, h);
+      return sum;
+    };
+    FnnParams& p = net.mutable_params();
+    const double h = 1e-6;
+    auto expect = [&](double analytic, double numeric, const char* what) {
+      EXPECT_NEAR(analytic, numeric, 1e-6 * (1.0 + std::abs(numeric))) << what << " trial " << trial;
+      ++checked;
+    };
+    for (int i = 0; i < n; ++i) {
+      expect(g.wa(i), cost(p.wa(i), h), "wa");
+      for (int j = 0; j < s.terms; ++j) {
+        expect(g.centre(i, j), cost(p.centre(i, j), h), "centre");
+        expect(g.sigma(i, j), cost(p.sigma(i, j), h), "sigma");
+        for (int k = 0; k < kFnn5Components; ++k) {
+          expect(g.w23(i * s.terms + j, k), cost(p.w23(i * s.terms + j, k), h), "w23");
+        }
+      }
+    }
+    for (int k = 0; k < m; ++k) {
+      expect(g.wf(k), cost(p.wf(k), h), "wf");
+      for (int l = 0; l < s.rules(); ++l) expect(g.we(k, l), cost(p.we(k, l), h), "we");
+    }
+    net.forward(x);
+  }
+  EXPECT_GT(checked, 500);
+}
+
+}  // namespace
+
+TEST(FnnNetworkGradient, Fnn5TermsMinTNormMatchFiniteDifferences) {
+  check_fnn5_gradients(TNorm::kMin, 2, 1, 21);
+}
+TEST(FnnNetworkGradient, Fnn5TermsProductTNormThreeInputsTwoOutputsMatchFiniteDifferences) {
+  check_fnn5_gradients(TNorm::kProduct, 3, 2, 22);
+}
+
+// Untrained FNN5 parameters reproduce the Gaussian network (the w23 rows are
+// the least-squares fit of the Gaussian on each term's interval).
+TEST(FnnNetwork, Fnn5TermsStartAsTheGaussianNetwork) {
+  std::mt19937 rng(23);
+  FnnShape gauss = shape_of(2, 7, 1, TNorm::kProduct);
+  FnnShape fnn5 = gauss;
+  fnn5.membership = MembershipKind::kFnn5;
+  const FnnParams pg = random_params(gauss, rng);
+  FnnParams p5(fnn5);
+  p5.wa = pg.wa;
+  p5.centre = pg.centre;
+  p5.sigma = pg.sigma;
+  p5.we = pg.we;
+  p5.wf = pg.wf;
+  FnnNetwork a(gauss, pg);
+  FnnNetwork b(fnn5, p5);
+  std::uniform_real_distribution<double> ux(-4.0, 4.0);
+  for (int trial = 0; trial < 50; ++trial) {
+    const Eigen::Vector2d x(ux(rng), ux(rng));
+    EXPECT_NEAR(a.forward(x)(0), b.forward(x)(0), 0.05) << "trial " << trial;
+  }
+}
+
+}  // namespace cncfnn::core
