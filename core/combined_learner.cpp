@@ -155,6 +155,7 @@ LearnResult CombinedLearner::ebp_step(FnnNetwork& network,
   candidate_.sigma = now.sigma - eta_s * grad_.sigma;
   candidate_.wf = now.wf - eta_f * grad_.wf;
   candidate_.we = now.we;
+  candidate_.w23 = now.w23;  // FNN5 component weights: not trained by EBP yet (docs/lee-teng.md)
   r.flags |= apply_guards(candidate_);
   if (!candidate_.all_finite()) {
     r.flags |= kControllerFlagUpdateRejected;

@@ -252,3 +252,35 @@ TEST(CombinedLearningConfig, ProblemsNameFieldValueAndRange) {
 
 }  // namespace
 }  // namespace cncfnn::core
+
+namespace cncfnn::core {
+
+// With FNN5 terms the EBP step moves centres and widths through the FNN5
+// gradient and keeps the (not yet trained) component weights w23 as they are.
+TEST(CombinedLearner, EbpWithFnn5TermsKeepsTheComponentWeightsAndStaysFinite) {
+  FnnShape s;
+  s.membership = MembershipKind::kFnn5;
+  FnnParams p = default_params(s, std::vector<double>{1.0, 1.0}, std::vector<double>{1.0});
+  p.w23(3, 4) += 0.05;  // a non-default weight must survive learning
+  FnnNetwork net(s, p);
+  CombinedLearningConfig c;
+  c.eps_ebp = 1e-12;
+  c.eps_sn = 1e-13;
+  CombinedLearner learner(net, c);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-5.0, 5.0);
+  for (int k = 0; k < 2000; ++k) {
+    Eigen::Vector2d x(u(rng), u(rng));
+    Eigen::VectorXd e(1);
+    e(0) = 4.0 * std::tanh(0.3 * x(0) - 0.2 * x(1)) + 0.5 - net.forward(x)(0);
+    const LearnResult r = learner.learn(net, e);
+    if (r.updated) {
+      ASSERT_LT(r.bound, 2.0) << "step " << k;
+    }
+    ASSERT_TRUE(net.params().all_finite());
+  }
+  EXPECT_EQ(net.params().w23, p.w23);
+  EXPECT_GT((net.params().centre - p.centre).cwiseAbs().maxCoeff(), 0.0);
+}
+
+}  // namespace cncfnn::core
