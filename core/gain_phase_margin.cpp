@@ -147,21 +147,23 @@ void DeadTimePlant::validate() const {
   }
   int num_degree = 0;
   int den_degree = 0;
-  auto check = [](const LagFactor& f, const std::string& name) {
+  // The name is built only on failure: validation of a good plant allocates nothing.
+  auto check = [](const LagFactor& f, const char* side, int i) {
     if (!std::isfinite(f.time_constant_s) || f.time_constant_s == 0.0) {
-      throw std::invalid_argument(name + ".time_constant_s = " + std::to_string(f.time_constant_s) +
-                                  ": must be finite and != 0");
+      throw std::invalid_argument(factor_name(side, i) + ".time_constant_s = " +
+                                  std::to_string(f.time_constant_s) + ": must be finite and != 0");
     }
     if (f.power < 1) {
-      throw std::invalid_argument(name + ".power = " + std::to_string(f.power) + ": must be >= 1");
+      throw std::invalid_argument(factor_name(side, i) + ".power = " + std::to_string(f.power) +
+                                  ": must be >= 1");
     }
   };
   for (int i = 0; i < numerator_count; ++i) {
-    check(numerator[static_cast<std::size_t>(i)], factor_name("numerator", i));
+    check(numerator[static_cast<std::size_t>(i)], "numerator", i);
     num_degree += numerator[static_cast<std::size_t>(i)].power;
   }
   for (int i = 0; i < denominator_count; ++i) {
-    check(denominator[static_cast<std::size_t>(i)], factor_name("denominator", i));
+    check(denominator[static_cast<std::size_t>(i)], "denominator", i);
     den_degree += denominator[static_cast<std::size_t>(i)].power;
   }
   if (num_degree >= den_degree) {

@@ -15,3 +15,4 @@ cncfnn_add_test(test_riccati_lyapunov SOURCES riccati_lyapunov_test.cpp LIBS cnc
 cncfnn_add_test(test_consequent_membership SOURCES consequent_membership_test.cpp LIBS cncfnn_core)
 cncfnn_add_test(test_robust_neuro_fuzzy_controller SOURCES robust_neuro_fuzzy_controller_test.cpp ${PROJECT_SOURCE_DIR}/tests/support/allocation_counter.cpp LIBS cncfnn_core)
 cncfnn_add_test(test_fopdt_identification SOURCES fopdt_identification_test.cpp LIBS cncfnn_core)
+cncfnn_add_test(test_lee_teng_allocation SOURCES lee_teng_allocation_test.cpp ${PROJECT_SOURCE_DIR}/tests/support/allocation_counter.cpp LIBS cncfnn_core)
