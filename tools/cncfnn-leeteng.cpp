@@ -245,7 +245,7 @@ int run_approximation(const Settings& s, const std::string& stem, const std::str
     curves.push_back(train(s, data, c));
     const Curve& cv = curves.back();
     md << "| " << c.label << " | " << sci(c.paper_mse) << " | " << sci(cv.mse.back()) << " | "
-       << fixed(cv.mse.back() / c.paper_mse, 3) << " | " << fixed(cv.worst_convergence_sum, 3)
+       << fixed(cv.mse.back() / c.paper_mse, 3) << " | " << fixed(cv.worst_convergence_sum, 6)
        << " |\n";
     std::cout << stem << ": " << c.label << ": MSE after " << s.epochs << " epochs "
               << sci(cv.mse.back()) << " (paper " << sci(c.paper_mse) << ")\n";
