@@ -35,6 +35,11 @@ void RecursiveLeastSquares::set_covariance(const Eigen::MatrixXd& q) {
   q_ = q;
 }
 
+void RecursiveLeastSquares::copy_covariance(Eigen::MatrixXd& out) const noexcept {
+  out.triangularView<Eigen::Lower>() = q_;
+  out.triangularView<Eigen::StrictlyUpper>() = q_.transpose();
+}
+
 Eigen::MatrixXd RecursiveLeastSquares::covariance() const {
   return q_.selfadjointView<Eigen::Lower>();
 }

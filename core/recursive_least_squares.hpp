@@ -44,6 +44,9 @@ class RecursiveLeastSquares {
 
   /// The full symmetric covariance (allocates: for saving and tests).
   [[nodiscard]] Eigen::MatrixXd covariance() const;
+  /// Writes the full symmetric covariance into `out`, which must already be
+  /// size x size (then nothing allocates: usable on the real-time path).
+  void copy_covariance(Eigen::MatrixXd& out) const noexcept;
   /// Trace of the covariance, without allocating.
   [[nodiscard]] double covariance_trace() const noexcept { return q_.trace(); }
   /// For loading a saved state. Throws std::invalid_argument on a size mismatch

@@ -145,7 +145,7 @@ void DaemonCycle::maybe_snapshot(std::int64_t now_ns) noexcept {
   slot->params.we = p.we;
   slot->params.wf = p.wf;
   slot->learner = wiring_.fnn->learner().state();
-  slot->covariance = wiring_.fnn->learner().rls(0).covariance();
+  wiring_.fnn->learner().rls(0).copy_covariance(slot->covariance);
   slot->t_ns = now_ns;
   wiring_.mailbox->publish();
   next_snapshot_ns_ = now_ns + snapshot_period_ns_;

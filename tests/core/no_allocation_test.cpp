@@ -54,6 +54,17 @@ TEST(NoAllocation, ForwardEbpAndSnStepsAllocateNothingOver100kSteps) {
   }
 }
 
+TEST(NoAllocation, CopyingTheCovarianceIntoAPresizedMatrixAllocatesNothing) {
+  FnnShape s;
+  FnnNetwork net(s, default_params(s, std::vector<double>{1.0, 1.0}, std::vector<double>{1.0}));
+  CombinedLearner learner(net, CombinedLearningConfig{});
+  Eigen::MatrixXd out(net.rules(), net.rules());
+  test::arm_allocation_counter();
+  learner.rls(0).copy_covariance(out);
+  EXPECT_EQ(test::disarm_allocation_counter(), 0u);
+  EXPECT_EQ(out, learner.rls(0).covariance());
+}
+
 TEST(NoAllocation, FeedControllerStepCheckpointAndRestoreAllocateNothing) {
   FnnFeedController ctl(FnnFeedControllerConfig{});
   double force = 0, ov = 100;

@@ -35,6 +35,10 @@ TEST(RecursiveLeastSquares, EqualsTheBatchRegularisedSolutionWithoutForgetting) 
   const Eigen::VectorXd batch = a.ldlt().solve(b);
   EXPECT_LT((theta - batch).cwiseAbs().maxCoeff(), 1e-9);
   EXPECT_LT((rls.covariance() - a.inverse()).cwiseAbs().maxCoeff(), 1e-9);
+  Eigen::MatrixXd copied(n, n);
+  rls.copy_covariance(copied);
+  EXPECT_EQ(copied, rls.covariance());
+  EXPECT_EQ(copied, copied.transpose());
 }
 
 TEST(RecursiveLeastSquares, PapersLiteralEquation36LosesRankAndStopsLearning) {
