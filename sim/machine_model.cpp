@@ -51,14 +51,28 @@ void MachineModel::scan() noexcept {
   const double x = cnc_.position_mm();
   const double feed_mm_per_s = cnc_.actual_feed_mm_per_min() / 60.0;
   const double c = feed_mm_per_s / (config_.tool.teeth * config_.spindle_rpm / 60.0);
-  const CuttingForce f = force_model_.force(spindle_angle_rad_, x, c, config_.geometry);
+  CuttingForce f = force_model_.force(spindle_angle_rad_, x, c, config_.geometry);
+  f.fx_n *= faults_.force_scale;
+  f.fy_n *= faults_.force_scale;
+  f.fz_n *= faults_.force_scale;
   const DynamometerCharge q = dynamometer_.step(f);
   const AmplifierOutput v = amplifier_.step(q, rng_);
 
-  const std::uint16_t w[3] = {ad_word(config_.adc.channel_x, ad_code(v.vx_v, range_)),
-                              ad_word(config_.adc.channel_y, ad_code(v.vy_v, range_)),
-                              ad_word(config_.adc.channel_z, ad_code(v.vz_v, range_))};
+  std::uint16_t w[3] = {ad_word(config_.adc.channel_x, ad_code(v.vx_v, range_)),
+                        ad_word(config_.adc.channel_y, ad_code(v.vy_v, range_)),
+                        ad_word(config_.adc.channel_z, ad_code(v.vz_v, range_))};
+  if (faults_.freeze_words && scans_ > 0) {
+    for (int k = 0; k < 3; ++k) w[k] = last_scan_[k];
+  }
+  for (int k = 0; k < 3; ++k) last_scan_[k] = w[k];
+  if (faults_.rail_channel >= 0 && faults_.rail_channel < 3) {
+    const int k = faults_.rail_channel;
+    w[k] = ad_word(static_cast<std::uint8_t>(w[k] & 0x0F), kAdMaxCode);
+  }
+  if (faults_.wrong_channel) w[0] = ad_word(15, static_cast<std::uint16_t>(w[0] >> 4));
+  ++scans_;
   for (std::uint16_t word : w) {
+    if (faults_.drop_words) break;
     if (word_count_ < words_.size()) {
       words_[word_count_++] = word;
     } else {

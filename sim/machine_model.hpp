@@ -35,6 +35,16 @@ struct AdConverterParams {
   std::uint8_t channel_z = 2;
 };
 
+/// Faults the emulator can inject at run time (PX4-style failure injection),
+/// so the daemon's supervisor can be tested end to end on emulated hardware.
+struct FaultInjection {
+  bool drop_words = false;    ///< the card delivers no words (stale stream); physics runs on
+  bool freeze_words = false;  ///< every scan repeats the last good scan's words (flatline)
+  int rail_channel = -1;      ///< 0, 1, 2: that conversion (x, y, z) reads full scale (4095)
+  bool wrong_channel = false; ///< the x conversion carries channel number 15 in its nibble
+  double force_scale = 1.0;   ///< multiplies the cutting force (> 1 overload, 0 a broken tool)
+};
+
 struct MachineConfig {
   ToolGeometry tool;
   MaterialCoefficients material;
@@ -84,6 +94,10 @@ class MachineModel {
   [[nodiscard]] double scale_y_n_per_v() const noexcept { return config_.amplifier.scale_xy_n_per_v; }
   [[nodiscard]] double scale_z_n_per_v() const noexcept { return config_.amplifier.scale_z_n_per_v; }
 
+  /// Set or clear injected faults; takes effect from the next scan. No allocation.
+  void set_fault_injection(const FaultInjection& faults) noexcept { faults_ = faults; }
+  [[nodiscard]] const FaultInjection& fault_injection() const noexcept { return faults_; }
+
   /// The CNC: write G012 / feed hold, read applied override, feed, state.
   [[nodiscard]] FanucCnc& cnc() noexcept { return cnc_; }
   [[nodiscard]] const FanucCnc& cnc() const noexcept { return cnc_; }
@@ -112,6 +126,9 @@ class MachineModel {
   std::size_t word_count_ = 0;
   std::uint64_t dropped_words_ = 0;
   MachineTruth truth_;
+  FaultInjection faults_;
+  std::uint16_t last_scan_[3] = {0, 0, 0};
+  std::uint64_t scans_ = 0;
 };
 
 }  // namespace cncfnn::sim

@@ -185,3 +185,65 @@ TEST(MachineModel, RejectsTooFastAScanRate) {
 
 }  // namespace
 }  // namespace cncfnn::sim
+
+namespace cncfnn::sim {
+namespace {
+
+TEST(MachineModelFaults, DropWordsGivesAnEmptyBlockWhileTheMachineRuns) {
+  MachineModel m(steady_slot(), 1);
+  m.set_fault_injection({.drop_words = true});
+  const double x0 = m.cnc().position_mm();
+  for (int i = 0; i < 300; ++i) {
+    m.advance(1'000'000);
+    ASSERT_TRUE(m.ad_words().empty());
+  }
+  EXPECT_GT(m.cnc().position_mm(), x0);
+  m.set_fault_injection({});
+  m.advance(1'000'000);
+  EXPECT_EQ(m.ad_words().size(), 60u);  // 20 scans per ms at the default 20 kHz
+}
+
+TEST(MachineModelFaults, FreezeRepeatsTheLastScan) {
+  MachineModel m(steady_slot(), 1);
+  for (int i = 0; i < 300; ++i) m.advance(1'000'000);
+  m.set_fault_injection({.freeze_words = true});
+  m.advance(1'000'000);
+  const auto w = m.ad_words();
+  for (std::size_t k = 3; k < w.size(); ++k) EXPECT_EQ(w[k], w[k % 3]);
+}
+
+TEST(MachineModelFaults, RailAndWrongChannelAreWhatTheDecoderFlags) {
+  MachineModel m(steady_slot(), 1);
+  m.set_fault_injection({.rail_channel = 1});
+  m.advance(1'000'000);
+  AdDecoderConfig d;
+  std::array<DecodedForce, 64> out{};
+  std::uint32_t flags = 0;
+  EXPECT_EQ(decode_ad_block(m.ad_words(), d, out, flags), 20u);
+  EXPECT_EQ(flags, static_cast<std::uint32_t>(kAdDecodeFlagRail));
+  EXPECT_EQ(decode_ad_word(m.ad_words()[1]).code, kAdMaxCode);
+  m.set_fault_injection({.wrong_channel = true});
+  m.advance(1'000'000);
+  flags = 0;
+  EXPECT_EQ(decode_ad_block(m.ad_words(), d, out, flags), 0u);
+  EXPECT_EQ(flags, static_cast<std::uint32_t>(kAdDecodeFlagWrongChannel));
+}
+
+TEST(MachineModelFaults, ForceScaleOverloadsOrBreaksTheTool) {
+  MachineModel a(steady_slot(), 1), b(steady_slot(), 1);
+  b.set_fault_injection({.force_scale = 2.0});
+  double fa = 0.0, fb = 0.0;
+  for (int i = 0; i < 400; ++i) {
+    a.advance(1'000'000);
+    b.advance(1'000'000);
+    fa = std::max(fa, a.truth().force.fy_n);
+    fb = std::max(fb, b.truth().force.fy_n);
+  }
+  EXPECT_NEAR(fb, 2.0 * fa, 1e-9 * fa);
+  b.set_fault_injection({.force_scale = 0.0});
+  b.advance(1'000'000);
+  EXPECT_EQ(b.truth().force.fy_n, 0.0);
+}
+
+}  // namespace
+}  // namespace cncfnn::sim
