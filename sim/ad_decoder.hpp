@@ -4,6 +4,7 @@
 // expected scan order, flag codes at the rails, convert code -> volts with the
 // range, volts -> newtons with the amplifier scale. No allocation.
 
+#include <type_traits>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -35,6 +36,7 @@ struct DecodedForce {
   double fy_n = 0.0;
   double fz_n = 0.0;
 };
+static_assert(std::is_trivially_copyable_v<DecodedForce>);
 
 /// Decodes whole scans (x, y, z words) into `out`; returns the number of
 /// scans written (at most out.size(); a trailing partial scan is ignored).

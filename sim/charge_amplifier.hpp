@@ -6,6 +6,7 @@
 // force a positive voltage). Then a Butterworth low-pass, output noise
 // (given in newtons rms at the input), and clipping at the output rails.
 
+#include <type_traits>
 #include "sim/dynamometer.hpp"
 #include "sim/rng.hpp"
 #include "sim/second_order_filter.hpp"
@@ -27,6 +28,7 @@ struct AmplifierOutput {
   double vy_v = 0.0;
   double vz_v = 0.0;
 };
+static_assert(std::is_trivially_copyable_v<AmplifierOutput>);
 
 class ChargeAmplifier {
  public:

@@ -6,6 +6,7 @@
 // lightly damped; modelled per axis as a unity-gain second-order system
 // between the cutting force and the force the quartz stacks see.
 
+#include <type_traits>
 #include "sim/milling_force_model.hpp"
 #include "sim/second_order_filter.hpp"
 
@@ -29,6 +30,7 @@ struct DynamometerCharge {
   double qz_pc = 0.0;
   bool over_range = false;  ///< the force left the measuring range this step
 };
+static_assert(std::is_trivially_copyable_v<DynamometerCharge>);
 
 class Dynamometer {
  public:

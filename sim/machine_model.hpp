@@ -13,6 +13,7 @@
 // The three channels of one scan are converted at the same instant (the
 // card's multiplexer skew, 1/100 kS/s, is neglected; see docs/simulation.md).
 
+#include <type_traits>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -44,6 +45,7 @@ struct FaultInjection {
   bool wrong_channel = false; ///< the x conversion carries channel number 15 in its nibble
   double force_scale = 1.0;   ///< multiplies the cutting force (> 1 overload, 0 a broken tool)
 };
+static_assert(std::is_trivially_copyable_v<FaultInjection>);
 
 struct MachineConfig {
   ToolGeometry tool;

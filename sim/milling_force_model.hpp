@@ -19,6 +19,7 @@
 // given by the radial depth there (up milling: [0, acos((R0 - ae)/R)], down
 // milling: [pi - acos((R0 - ae)/R), pi]). Summed over disks and teeth.
 
+#include <type_traits>
 #include <vector>
 
 #include "sim/cut_geometry.hpp"
@@ -33,6 +34,7 @@ struct CuttingForce {
   double fy_n = 0.0;
   double fz_n = 0.0;
 };
+static_assert(std::is_trivially_copyable_v<CuttingForce>);
 
 class MillingForceModel {
  public:

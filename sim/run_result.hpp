@@ -2,6 +2,7 @@
 // What a closed-loop run produces: trace rows (one per trace period) and the
 // summary figures a machining engineer compares controllers by.
 
+#include <type_traits>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -29,6 +30,7 @@ struct TraceRow {
   std::uint32_t fault_flags = 0;      ///< AdDecodeFlag bits | kRunFlag* bits
   bool cutting = false;
 };
+static_assert(std::is_trivially_copyable_v<TraceRow>);
 
 /// Run-level flag bits in TraceRow::fault_flags (above the A/D bits).
 enum RunFlag : std::uint32_t {
