@@ -249,6 +249,19 @@ Scenario parse_scenario(const std::string& text, const std::string& name, const 
   return s;
 }
 
+MachineConfig read_machine_config(config::ConfigNode node, const std::string& materials_path) {
+  const std::vector<MaterialCoefficients> materials = load_materials(materials_path);
+  MachineConfig m;
+  Loader loader(node, materials);
+  detail::visit_machine(loader, m);
+  try {
+    loader.finish_geometry(true);
+  } catch (const std::invalid_argument&) {
+    // Already reported at the segment's keys by the loader.
+  }
+  return m;
+}
+
 Scenario load_scenario(const std::string& path, const std::string& materials_path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw config::ConfigError({config::ConfigProblem{path, 0, 0, "cannot open file for reading"}});

@@ -10,6 +10,7 @@
 #include <string>
 #include <string_view>
 
+#include "config/yaml_reader.hpp"
 #include "core/constant_feed_controller.hpp"
 #include "core/fnn_feed_controller.hpp"
 #include "core/force_conditioner.hpp"
@@ -67,6 +68,13 @@ struct Scenario {
 /// Same from text (`name` stands for the file in messages).
 [[nodiscard]] Scenario parse_scenario(const std::string& text, const std::string& name,
                                       const std::string& materials_path = default_materials_path());
+
+/// Reads the machine sections (tool, workpiece, cutting, dynamometer, amplifier, adc, cnc;
+/// the same keys as in a scenario file) from `node`, e.g. a daemon config's emulation
+/// section. Problems go to the node's reader: call its finish() afterwards, which throws
+/// them all. Values with a problem keep their defaults (MachineConfig{}).
+[[nodiscard]] MachineConfig read_machine_config(config::ConfigNode node,
+                                                const std::string& materials_path = default_materials_path());
 
 /// The scenario as a complete YAML file that load_scenario() reads back equal.
 [[nodiscard]] std::string scenario_to_yaml(const Scenario& scenario);

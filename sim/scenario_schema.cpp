@@ -27,6 +27,8 @@ void channel(ScenarioVisitor& v, std::string_view key, std::uint8_t& value) {
   value = static_cast<std::uint8_t>(x);
 }
 
+}  // namespace
+
 void visit_machine(ScenarioVisitor& v, MachineConfig& m) {
   v.begin("tool");
   choice(v, "type", m.tool.type, {"ball_end", "flat_end"});
@@ -89,6 +91,8 @@ void visit_machine(ScenarioVisitor& v, MachineConfig& m) {
   integer(v, "initial_override_pct", m.cnc.initial_override_pct, 0, 254);
   v.end();
 }
+
+namespace {
 
 void visit_control(ScenarioVisitor& v, ControlSettings& c) {
   v.begin("control");

@@ -30,5 +30,7 @@ class ScenarioVisitor {
 
 /// Walk every key of a scenario in file order.
 void visit_scenario(ScenarioVisitor& v, Scenario& s);
+/// Walk the machine sections only (tool, workpiece, cutting, dynamometer, amplifier, adc, cnc).
+void visit_machine(ScenarioVisitor& v, MachineConfig& m);
 
 }  // namespace cncfnn::sim::detail

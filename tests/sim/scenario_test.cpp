@@ -116,3 +116,43 @@ TEST(Scenario, EveryBundledScenarioLoads) {
 
 }  // namespace
 }  // namespace cncfnn::sim
+
+namespace cncfnn::sim {
+namespace {
+
+TEST(MachineConfigReader, ReadsTheMachineSectionsFromAnyNode) {
+  // The scenario's machine sections nested under another key, as a daemon config would.
+  const std::string yaml = default_yaml();
+  const std::size_t from = yaml.find("tool:");
+  const std::size_t to = yaml.find("control:");
+  std::string body = yaml.substr(from, to - from);
+  std::string nested = "emulation:\n";
+  for (std::size_t p = 0; p < body.size();) {
+    const std::size_t e = body.find('\n', p);
+    nested += "  " + body.substr(p, e - p) + "\n";
+    p = e + 1;
+  }
+  config::YamlReader reader = config::YamlReader::from_string(nested, "d.yaml");
+  const MachineConfig m = read_machine_config(reader.root().child("emulation"));
+  EXPECT_NO_THROW(reader.finish());
+  EXPECT_EQ(m.material.name, "Ti6Al4V");
+  EXPECT_DOUBLE_EQ(m.spindle_rpm, 1200.0);
+  EXPECT_EQ(m.geometry.segments().size(), 3u);
+  EXPECT_DOUBLE_EQ(m.cnc.pmc_scan_s, 0.008);
+}
+
+TEST(MachineConfigReader, ProblemsGoToTheCallersReader) {
+  config::YamlReader reader = config::YamlReader::from_string("emulation:\n  tool: {}\n", "d.yaml");
+  (void)read_machine_config(reader.root().child("emulation"));
+  try {
+    reader.finish();
+    FAIL();
+  } catch (const config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("d.yaml:2:9: emulation.tool.type: missing required key"), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("emulation.workpiece: missing required key (a mapping)"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace cncfnn::sim
