@@ -123,6 +123,11 @@ class ConfigNode {
     return index >= 0 ? (choices.begin() + index)->value : choices.begin()->value;
   }
 
+  /// Required name from a closed set: its index in `names`, or -1 after recording a problem.
+  int get_choice(std::string_view key, std::initializer_list<std::string_view> names) {
+    return read_choice(key, std::vector<std::string_view>(names));
+  }
+
   /// Required list of numbers, each in [min, max], with min_count..max_count entries.
   std::vector<double> get_doubles(std::string_view key, double min, double max, std::size_t min_count,
                                   std::size_t max_count);

@@ -67,10 +67,8 @@ class Loader final : public detail::ScenarioVisitor {
   void boolean(std::string_view key, bool& value) override { value = top().get<bool>(key); }
   void text(std::string_view key, std::string& value) override { value = top().get<std::string>(key); }
   void choice(std::string_view key, int& index, std::initializer_list<std::string_view> names) override {
-    std::vector<config::EnumChoice<int>> choices;
-    int i = 0;
-    for (std::string_view n : names) choices.push_back({n, i++});
-    index = read_enum(key, choices);
+    const int chosen = top().get_choice(key, names);
+    if (chosen >= 0) index = chosen;
   }
   void material(std::string_view key, MaterialCoefficients& material) override {
     const std::string name = top().get<std::string>(key);
@@ -115,24 +113,6 @@ class Loader final : public detail::ScenarioVisitor {
 
  private:
   ConfigNode& top() { return stack_.back(); }
-
-  int read_enum(std::string_view key, const std::vector<config::EnumChoice<int>>& choices) {
-    // get_enum takes an initializer_list; dispatch by size to keep the reader's API simple.
-    ConfigNode& n = top();
-    switch (choices.size()) {
-      case 2:
-        return n.get_enum<int>(key, {choices[0], choices[1]});
-      case 3:
-        return n.get_enum<int>(key, {choices[0], choices[1], choices[2]});
-      case 4:
-        return n.get_enum<int>(key, {choices[0], choices[1], choices[2], choices[3]});
-      case 12:
-        return n.get_enum<int>(key, {choices[0], choices[1], choices[2], choices[3], choices[4], choices[5],
-                                     choices[6], choices[7], choices[8], choices[9], choices[10], choices[11]});
-      default:
-        return 0;
-    }
-  }
 
   const std::vector<MaterialCoefficients>& materials_;
   std::vector<ConfigNode> stack_;

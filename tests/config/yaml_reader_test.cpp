@@ -249,3 +249,17 @@ TEST(YamlReader, FormatNumberIsShortestRoundTrip) {
 
 }  // namespace
 }  // namespace cncfnn::config
+
+namespace cncfnn::config {
+namespace {
+
+TEST(YamlReader, GetChoiceGivesTheIndexOrMinusOneWithAProblem) {
+  const std::string e = load_error("a: down\nb: sideways\n", [](ConfigNode& r) {
+    EXPECT_EQ(r.get_choice("a", {"up", "down"}), 1);
+    EXPECT_EQ(r.get_choice("b", {"up", "down"}), -1);
+  });
+  EXPECT_EQ(e, "1 problem in t.yaml:\n  t.yaml:2:4: b = sideways: must be one of {up, down}");
+}
+
+}  // namespace
+}  // namespace cncfnn::config
