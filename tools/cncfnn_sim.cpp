@@ -131,9 +131,13 @@ int main(int argc, char** argv) {
         if (!controller || !warm_start) {
           controller = sim::make_controller(s, kind);
           if (!model_in.empty()) {
-            if (auto* fnn = dynamic_cast<core::FnnFeedController*>(controller.get())) {
-              fnn->load_model(config::load_model(model_in));
+            auto* fnn = dynamic_cast<core::FnnFeedController*>(controller.get());
+            if (fnn == nullptr) {
+              std::cerr << "--model-in applies to the fnn and fuzzy controllers only, not " << sim::to_string(kind)
+                        << "\n";
+              return 2;
             }
+            fnn->load_model(config::load_model(model_in));
           }
         }
         summaries.push_back(run_one(s, *controller, out_dir, !no_trace));
