@@ -519,5 +519,55 @@ TEST(RobustNfc, RobustLawClosedLoopOnAnExactlyRepresentablePlantConverges) {
   EXPECT_LT(late_max, 0.05);
 }
 
+// Largest |e| over the last 5 s of 30 s on the exactly representable plant
+// plus a disturbance the rule base cannot represent.
+double late_error_with_unmodelled_disturbance(RobustAdaptationLaw law) {
+  auto c = small_config(law);
+  c.tanh_width = 0.005;  // the paper's eps, sigma and a fast vartheta
+  c.sigma_theta = 0.002;
+  c.sigma_vartheta = 0.002;
+  c.vartheta_rate = Eigen::Vector2d::Constant(10.0);
+  c.vartheta_max = 100.0;
+  RobustNeuroFuzzyController plant(c);
+  RobustNfcParameters star = plausible_parameters(plant, 16);
+  star.vartheta.setZero();
+  plant.set_parameters(star);
+  RobustNeuroFuzzyController ctl(c);
+  ctl.set_parameters(star);
+  Eigen::VectorXd x(3);
+  x << 0.8, 0.0, -0.5;
+  Eigen::VectorXd u(2);
+  Eigen::VectorXd f(2);
+  Eigen::MatrixXd g(2, 2);
+  const double dt = 1e-3;
+  double late_max = 0.0;
+  for (int k = 0; k < 30000; ++k) {
+    const double t = k * dt;
+    const Eigen::VectorXd ref = reference_at(t);
+    (void)ctl.step(x, ref, dt, true, u);
+    plant.estimate_model(x, f, g);
+    Eigen::VectorXd y_r = f + g * u;
+    y_r(0) += 1.5 * std::sin(7.0 * t) + 0.8;
+    y_r(1) += std::cos(5.0 * t);
+    x(0) += dt * x(1);
+    x(1) += dt * y_r(0);
+    x(2) += dt * y_r(1);
+    if (t > 25.0) {
+      late_max = std::max({late_max, std::abs(x(0) - ref(0)), std::abs(x(2) - ref(3))});
+    }
+  }
+  return late_max;
+}
+
+TEST(RobustNfc, RobustLawShrinksTheResidualOfAnUnmodelledDisturbance) {
+  // The mechanism the paper claims, where b^T P e is of order 0.1-1 (alpha of
+  // order 1): the self-tuned a_LR f_LR absorbs what theta cannot represent.
+  // Measured: gradient 0.19, robust 0.033.
+  const double gradient = late_error_with_unmodelled_disturbance(RobustAdaptationLaw::kGradient);
+  const double robust = late_error_with_unmodelled_disturbance(RobustAdaptationLaw::kRobust);
+  EXPECT_LT(robust, 0.3 * gradient) << "gradient " << gradient << " robust " << robust;
+  EXPECT_LT(robust, 0.06);
+}
+
 }  // namespace
 }  // namespace cncfnn::core
