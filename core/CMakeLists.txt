@@ -17,6 +17,13 @@ target_include_directories(cncfnn_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cncfnn_core PUBLIC Eigen3::Eigen)
 cncfnn_set_warnings(cncfnn_core)
 target_sources(cncfnn_core PRIVATE
+  force_conditioner.cpp
+  pi_feed_controller.cpp
+  constant_feed_controller.cpp
+)
+target_sources(cncfnn_core PRIVATE safety_supervisor.cpp)
+target_sources(cncfnn_core PRIVATE fnn5_membership.cpp lee_teng_network.cpp gain_phase_margin.cpp)
+target_sources(cncfnn_core PRIVATE
   riccati_lyapunov.cpp
   consequent_membership.cpp
   robust_neuro_fuzzy_controller.cpp

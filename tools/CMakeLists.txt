@@ -1,8 +1,24 @@
+# tools targets
+# cncfnn-sim: the closed-loop simulator on the command line.
+add_executable(cncfnn-sim cncfnn_sim.cpp)
+target_link_libraries(cncfnn-sim PRIVATE cncfnn_sim cncfnn_model_store)
+cncfnn_set_warnings(cncfnn-sim)
 find_package(CLI11 CONFIG QUIET)
 
 add_executable(fnnctl fnnctl.cpp)
 target_link_libraries(fnnctl PRIVATE cncfnn_core cncfnn_model_store)
 cncfnn_set_warnings(fnnctl)
+add_executable(cncfnn-leeteng cncfnn-leeteng.cpp)
+target_link_libraries(cncfnn-leeteng PRIVATE cncfnn_core)
+cncfnn_set_warnings(cncfnn-leeteng)
 add_executable(cncfnn-robot cncfnn-robot.cpp)
 target_link_libraries(cncfnn-robot PRIVATE cncfnn_sim_robot_experiment)
 cncfnn_set_warnings(cncfnn-robot)
+
+# CAN bus peer (dynamometer node + FANUC gateway) for HIL tests.
+add_executable(cncfnn-canpeer cncfnn-canpeer.cpp)
+target_link_libraries(cncfnn-canpeer PRIVATE cncfnn_can_peer)
+if(TARGET CLI11::CLI11)
+  target_link_libraries(cncfnn-canpeer PRIVATE CLI11::CLI11)
+endif()
+cncfnn_set_warnings(cncfnn-canpeer)
