@@ -30,5 +30,5 @@ add_library(cncfnn_can_peer STATIC
   can_bus_peer.cpp
 )
 target_include_directories(cncfnn_can_peer PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(cncfnn_can_peer PUBLIC cncfnn_hal_socketcan)
+target_link_libraries(cncfnn_can_peer PUBLIC cncfnn_hal_socketcan cncfnn_sim)
 cncfnn_set_warnings(cncfnn_can_peer)

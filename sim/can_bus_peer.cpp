@@ -1,5 +1,6 @@
 #include "sim/can_bus_peer.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -14,6 +15,7 @@ namespace can = hal::can;
 constexpr std::int64_t kNsPerS = 1000000000;
 constexpr std::int64_t kNsPerMs = 1000000;
 constexpr std::size_t kDelayCapacity = 16384;
+constexpr std::uint64_t kMaxForceBurst = 8;  // samples sent in one step at most
 constexpr double kOutOfRangeForceN = 7000.0;
 constexpr std::uint16_t kOutOfRangeFeed = 65000;
 
@@ -60,6 +62,54 @@ void ProfilePlant::force_n(double& fx, double& fy, double& fz) const noexcept {
   fx = mean * ripple;
   fy = 0.5 * fx;
   fz = 0.3 * fx;
+}
+
+// ----------------------------------------------------------- MachinePlant
+namespace {
+MachineConfig with_1ms_advance(MachineConfig c) {
+  c.max_advance_s = std::max(c.max_advance_s, 0.001);
+  return c;
+}
+}  // namespace
+
+MachinePlant::MachinePlant(const MachineConfig& config, std::uint64_t seed)
+    : model_(with_1ms_advance(config), seed) {
+  decoder_.range = model_.ad_range();
+  decoder_.channel_x = model_.adc().channel_x;
+  decoder_.channel_y = model_.adc().channel_y;
+  decoder_.channel_z = model_.adc().channel_z;
+  decoder_.scale_x_n_per_v = model_.scale_x_n_per_v();
+  decoder_.scale_y_n_per_v = model_.scale_y_n_per_v();
+  decoder_.scale_z_n_per_v = model_.scale_z_n_per_v();
+  scans_.resize(static_cast<std::size_t>(std::ceil(model_.adc().scan_rate_hz * 0.001)) + 2);
+}
+
+void MachinePlant::advance_to(std::int64_t t_ns) noexcept {
+  while (model_.t_ns() + kNsPerMs <= t_ns) {
+    model_.advance(kNsPerMs);
+    decode_flags_ = 0;
+    const std::size_t n = decode_ad_block(model_.ad_words(), decoder_, scans_, decode_flags_);
+    overload_ = (decode_flags_ & kAdDecodeFlagRail) != 0;
+    if (n == 0) continue;
+    DecodedForce mean{};
+    for (std::size_t i = 0; i < n; ++i) {
+      mean.fx_n += scans_[i].fx_n;
+      mean.fy_n += scans_[i].fy_n;
+      mean.fz_n += scans_[i].fz_n;
+    }
+    last_ = {mean.fx_n / n, mean.fy_n / n, mean.fz_n / n};
+  }
+}
+
+void MachinePlant::command(int override_pct, bool feed_hold) noexcept {
+  model_.cnc().write_g012(FanucCnc::g012_from_percent(override_pct));
+  model_.cnc().request_feed_hold(feed_hold);
+}
+
+void MachinePlant::force_n(double& fx, double& fy, double& fz) const noexcept {
+  fx = last_.fx_n;
+  fy = last_.fy_n;
+  fz = last_.fz_n;
 }
 
 // ------------------------------------------------------------- CanBusPeer
@@ -190,6 +240,8 @@ void CanBusPeer::flush_delayed(std::int64_t t_ns) noexcept {
 }
 
 void CanBusPeer::step(std::int64_t t_ns) noexcept {
+  if (last_step_ns_ >= 0) stats_.max_step_gap_ns = std::max(stats_.max_step_gap_ns, t_ns - last_step_ns_);
+  last_step_ns_ = t_ns;
   receive_commands(t_ns);
   plant_.advance_to(t_ns);
   flush_delayed(t_ns);
@@ -200,16 +252,23 @@ void CanBusPeer::step(std::int64_t t_ns) noexcept {
 
   // Force samples due up to t_ns at the node's rate.
   const auto due = static_cast<std::uint64_t>(static_cast<double>(t_ns) * config_.force_rate_hz / kNsPerS);
+  // After a stall (or a late start) a real node has not measured the samples
+  // it missed: skip them instead of sending a burst the receivers would drop.
+  if (due > force_index_ + kMaxForceBurst) {
+    stats_.samples_skipped += due - kMaxForceBurst - force_index_;
+    force_index_ = due - kMaxForceBurst;
+  }
   for (; force_index_ < due; ++force_index_) {
     can::ForcePayload p;
     plant_.force_n(p.fx_n, p.fy_n, p.fz_n);
+    p.amplifier_overload = plant_.overload();
     if (dyn_fault && dyn_fault->kind == PeerFault::kOutOfRange) p.fx_n = kOutOfRangeForceN;
     emit(PeerNode::kDynamometer, can::encode_force(config_.bus.force_id, force_counter_, p), t_ns);
     ++stats_.force_sent;
     if (!dyn_frozen) force_counter_ = can::next_counter(force_counter_);
   }
   if (t_ns >= next_status_ns_) {
-    next_status_ns_ += to_ns(config_.status_period_s);
+    next_status_ns_ = std::max(next_status_ns_ + to_ns(config_.status_period_s), t_ns);
     can::StatusPayload s;
     s.applied_override_pct = static_cast<std::uint8_t>(plant_.applied_override_pct());
     s.actual_feed_mm_per_min = static_cast<std::uint16_t>(std::lround(plant_.actual_feed_mm_per_min()));
@@ -223,7 +282,7 @@ void CanBusPeer::step(std::int64_t t_ns) noexcept {
     if (!gw_frozen) status_counter_ = can::next_counter(status_counter_);
   }
   if (t_ns >= next_heartbeat_ns_) {
-    next_heartbeat_ns_ += to_ns(config_.heartbeat_period_s);
+    next_heartbeat_ns_ = std::max(next_heartbeat_ns_ + to_ns(config_.heartbeat_period_s), t_ns);
     const auto uptime_ms = static_cast<std::uint32_t>(t_ns / kNsPerMs);
     const auto dyn = static_cast<std::uint8_t>(config_.bus.dynamometer_node);
     const auto gw = static_cast<std::uint8_t>(config_.bus.gateway_node);

@@ -16,6 +16,8 @@
 
 #include "hal/socketcan_config.hpp"
 #include "hal/socketcan_socket.hpp"
+#include "sim/ad_decoder.hpp"
+#include "sim/machine_model.hpp"
 
 namespace cncfnn::sim {
 
@@ -32,9 +34,46 @@ class PeerPlant {
   [[nodiscard]] virtual double programmed_feed_mm_per_min() const noexcept = 0;
   [[nodiscard]] virtual bool feed_hold() const noexcept = 0;
   [[nodiscard]] virtual bool cycle_running() const noexcept = 0;
+  /// The amplifier's input was saturated during the last millisecond.
+  [[nodiscard]] virtual bool overload() const noexcept { return false; }
 };
 
-/// A small stand-in machine until sim::MachineModel is on main: FANUC timing
+/// The simulated machine (sim::MachineModel: cutting force, Kistler 9257A,
+/// charge amplifier, PCL-818HG, FANUC CNC) behind the peer. The dynamometer
+/// node converts the A/D words to newtons as the card's driver does
+/// (decode_ad_block) and sends the mean of the scans of the last millisecond
+/// (decimation from the A/D scan rate to the node's frame rate). Override and
+/// feed hold go to the CNC model as G012 / *SP, latched at its PMC scan.
+class MachinePlant final : public PeerPlant {
+ public:
+  /// Throws std::invalid_argument (from MachineModel) on a bad config.
+  MachinePlant(const MachineConfig& config, std::uint64_t seed);
+  void advance_to(std::int64_t t_ns) noexcept override;
+  void command(int override_pct, bool feed_hold) noexcept override;
+  void force_n(double& fx, double& fy, double& fz) const noexcept override;
+  [[nodiscard]] int applied_override_pct() const noexcept override { return model_.cnc().applied_override_pct(); }
+  [[nodiscard]] double actual_feed_mm_per_min() const noexcept override {
+    return model_.cnc().actual_feed_mm_per_min();
+  }
+  [[nodiscard]] double programmed_feed_mm_per_min() const noexcept override {
+    return model_.cnc().programmed_feed_mm_per_min();
+  }
+  [[nodiscard]] bool feed_hold() const noexcept override { return model_.cnc().feed_hold(); }
+  [[nodiscard]] bool cycle_running() const noexcept override { return model_.cnc().cycle_running(); }
+  [[nodiscard]] bool overload() const noexcept override { return overload_; }
+  [[nodiscard]] const MachineModel& model() const noexcept { return model_; }
+
+ private:
+  MachineModel model_;
+  bool overload_ = false;
+  AdDecoderConfig decoder_;
+  std::vector<DecodedForce> scans_;  // sized for one 1 ms advance
+  std::uint32_t decode_flags_ = 0;
+  DecodedForce last_{};
+};
+
+/// A small stand-in machine with known, simple dynamics (used by tests that
+/// need a plant whose gain they know): FANUC timing
 /// (override and feed hold latched once per 8 ms PMC scan, 20 ms drive dead
 /// time, 100 ms first-order feed lag), mean cutting force proportional to the
 /// actual feed and to the axial depth (which doubles between 2 s and 4 s, as
@@ -111,6 +150,8 @@ struct CanPeerConfig {
 
 struct CanPeerStats {
   std::uint64_t force_sent = 0;
+  std::uint64_t samples_skipped = 0;  ///< not measured: the peer fell behind real time
+  std::int64_t max_step_gap_ns = 0;   ///< longest time between two step() calls (stalls)
   std::uint64_t status_sent = 0;
   std::uint64_t heartbeats_sent = 0;
   std::uint64_t dropped = 0;
@@ -159,6 +200,7 @@ class CanBusPeer {
   std::int64_t next_status_ns_ = 0;
   std::int64_t next_heartbeat_ns_ = 0;
   std::int64_t last_command_ns_ = 0;
+  std::int64_t last_step_ns_ = -1;
   std::uint8_t force_counter_ = 0;
   std::uint8_t status_counter_ = 0;
   std::uint8_t dyn_hb_counter_ = 0;

@@ -17,11 +17,13 @@
 #include <cstring>
 #include <exception>
 #include <map>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "sim/can_bus_peer.hpp"
+#include "sim/scenario.hpp"
 
 namespace {
 
@@ -106,6 +108,11 @@ int main(int argc, char** argv) {
   int rt_priority = 0;
   std::int64_t start_at_ns = 0;
   cncfnn::sim::ProfilePlant::Params plant_params;
+  std::string plant_kind = "machine";
+  std::string scenario_path = "default";
+  double path_start_mm = 0.0;
+  double ad_scan_rate_hz = 0.0;
+  bool path_start_given = false;
   app.add_option("--interface", config.bus.interface, "CAN interface")->capture_default_str();
   app.add_option("--duration", duration_s, "seconds to run, 0 = until SIGINT/SIGTERM")->capture_default_str();
   app.add_option("--force-rate", config.force_rate_hz, "force frames per second")->capture_default_str();
@@ -115,7 +122,17 @@ int main(int argc, char** argv) {
   app.add_option("--rt-priority", rt_priority, "SCHED_FIFO priority (0 = normal scheduling)")->capture_default_str();
   app.add_option("--start-at-ns", start_at_ns,
                  "CLOCK_MONOTONIC time (ns) that is t = 0 of the fault schedule (default: now); lets a test share the clock");
-  app.add_option("--feed", plant_params.programmed_feed_mm_per_min, "programmed feed F, mm/min")->capture_default_str();
+  app.add_option("--plant", plant_kind, "machine (sim::MachineModel of a scenario) | profile (simple stand-in)")
+      ->check(CLI::IsMember({"machine", "profile"}))
+      ->capture_default_str();
+  app.add_option("--scenario", scenario_path, "machine plant: scenario file, or 'default' (the paper's set-up)")
+      ->capture_default_str();
+  auto* start_opt = app.add_option("--path-start-mm", path_start_mm,
+                                   "machine plant: override the path start (e.g. -1 to cut within a second)");
+  app.add_option("--ad-scan-rate", ad_scan_rate_hz,
+                 "machine plant: A/D scans per second (default: the scenario's); lower is cheaper in a VM");
+  app.add_option("--feed", plant_params.programmed_feed_mm_per_min, "profile plant: programmed feed F, mm/min")
+      ->capture_default_str();
   app.add_option("--force-per-feed", plant_params.force_n_per_mm_per_min, "mean force per mm/min at nominal depth, N")
       ->capture_default_str();
   app.add_option("--depth-step-start", plant_params.depth_step_start_s, "s")->capture_default_str();
@@ -123,12 +140,22 @@ int main(int argc, char** argv) {
   app.add_option("--depth-step-factor", plant_params.depth_step_factor, "force factor in the step")->capture_default_str();
   app.add_option("--tooth-hz", plant_params.tooth_frequency_hz, "tooth-passing frequency, Hz")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+  path_start_given = start_opt->count() > 0;
 
   try {
     std::vector<FaultWindow> faults;
     for (const auto& s : fault_specs) faults.push_back(parse_fault(s));
-    cncfnn::sim::ProfilePlant plant(plant_params);
-    cncfnn::sim::CanBusPeer peer(config, plant, faults);
+    std::unique_ptr<cncfnn::sim::PeerPlant> plant;
+    if (plant_kind == "profile") {
+      plant = std::make_unique<cncfnn::sim::ProfilePlant>(plant_params);
+    } else {
+      cncfnn::sim::Scenario scenario =
+          scenario_path == "default" ? cncfnn::sim::default_scenario() : cncfnn::sim::load_scenario(scenario_path);
+      if (path_start_given) scenario.machine.cnc.path_start_mm = path_start_mm;
+      if (ad_scan_rate_hz > 0.0) scenario.machine.adc.scan_rate_hz = ad_scan_rate_hz;
+      plant = std::make_unique<cncfnn::sim::MachinePlant>(scenario.machine, config.seed);
+    }
+    cncfnn::sim::CanBusPeer peer(config, *plant, faults);
     peer.open();
     if (rt_priority > 0) {
       sched_param sp{};
@@ -162,15 +189,17 @@ int main(int argc, char** argv) {
     }
     const auto& s = peer.stats();
     std::printf(
-        "canpeer: force_sent=%llu status_sent=%llu heartbeats_sent=%llu dropped=%llu delayed=%llu corrupted=%llu "
+        "canpeer: force_sent=%llu samples_skipped=%llu status_sent=%llu heartbeats_sent=%llu dropped=%llu delayed=%llu corrupted=%llu "
         "babble_sent=%llu send_failed=%llu commands_ok=%llu commands_rejected=%llu command_timeouts=%llu "
-        "last_command_pct=%d applied_override_pct=%d\n",
-        static_cast<unsigned long long>(s.force_sent), static_cast<unsigned long long>(s.status_sent),
+        "last_command_pct=%d applied_override_pct=%d max_step_gap_ms=%.1f\n",
+        static_cast<unsigned long long>(s.force_sent), static_cast<unsigned long long>(s.samples_skipped),
+        static_cast<unsigned long long>(s.status_sent),
         static_cast<unsigned long long>(s.heartbeats_sent), static_cast<unsigned long long>(s.dropped),
         static_cast<unsigned long long>(s.delayed), static_cast<unsigned long long>(s.corrupted),
         static_cast<unsigned long long>(s.babble_sent), static_cast<unsigned long long>(s.send_failed),
         static_cast<unsigned long long>(s.commands_ok), static_cast<unsigned long long>(s.commands_rejected),
-        static_cast<unsigned long long>(s.command_timeouts), s.last_command_pct, plant.applied_override_pct());
+        static_cast<unsigned long long>(s.command_timeouts), s.last_command_pct, plant->applied_override_pct(),
+        static_cast<double>(s.max_step_gap_ns) / 1e6);
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "cncfnn-canpeer: %s\n", e.what());

@@ -3,10 +3,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
 #include "sim/can_bus_peer.hpp"
+#include "sim/scenario.hpp"
 
 namespace cncfnn::sim {
 namespace {
@@ -57,6 +59,32 @@ TEST(CanPeerPlant, FeedHoldStopsTheFeed) {
   plant.advance_to(2000 * kMs);
   EXPECT_TRUE(plant.feed_hold());
   EXPECT_LT(plant.actual_feed_mm_per_min(), 0.1);
+}
+
+TEST(CanPeerMachinePlant, CutsAndFollowsTheOverrideThroughTheFanucModel) {
+  MachineConfig m = default_scenario().machine;
+  m.cnc.path_start_mm = 12.0;  // start in the slot, the tool (20 mm) fully engaged
+  MachinePlant plant(m, 7);
+  auto mean_fx = [&](std::int64_t from_ms, std::int64_t to_ms) {
+    double sum = 0.0;
+    for (std::int64_t t = from_ms; t < to_ms; ++t) {
+      plant.advance_to(t * kMs);
+      double fx, fy, fz;
+      plant.force_n(fx, fy, fz);
+      sum += std::hypot(fx, fy);
+    }
+    return sum / static_cast<double>(to_ms - from_ms);
+  };
+  const double full = mean_fx(1500, 2000);
+  EXPECT_GT(full, 50.0);  // cutting
+  EXPECT_TRUE(plant.cycle_running());
+  EXPECT_NEAR(plant.actual_feed_mm_per_min(), 140.0, 2.0);
+  plant.command(50, false);
+  plant.advance_to(2010 * kMs);  // latched within one 8 ms PMC scan
+  EXPECT_EQ(plant.applied_override_pct(), 50);
+  const double half = mean_fx(3000, 3500);
+  EXPECT_NEAR(plant.actual_feed_mm_per_min(), 70.0, 2.0);
+  EXPECT_LT(half, 0.8 * full);  // less feed per tooth, less force
 }
 
 CanPeerConfig peer_config() {

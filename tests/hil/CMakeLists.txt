@@ -21,14 +21,15 @@ endfunction()
 
 cncfnn_add_hil_test(hil.socketcan_vcan $<TARGET_FILE:hil_socketcan_vcan>)
 
-# Closed loop against the bus peer process with every fault kind injected.
+# Against the bus peer process: closed loop with every fault kind injected,
+# and the simulated machine following override commands.
 add_executable(hil_canpeer_faults canpeer_faults_test.cpp)
 target_link_libraries(hil_canpeer_faults PRIVATE cncfnn_hal_socketcan GTest::gtest_main)
 target_include_directories(hil_canpeer_faults PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(hil_canpeer_faults PRIVATE CNCFNN_CANPEER_PATH="$<TARGET_FILE:cncfnn-canpeer>")
 add_dependencies(hil_canpeer_faults cncfnn-canpeer)
 cncfnn_set_warnings(hil_canpeer_faults)
-cncfnn_add_hil_test(hil.canpeer_faults $<TARGET_FILE:hil_canpeer_faults>)
+cncfnn_add_hil_test(hil.canpeer $<TARGET_FILE:hil_canpeer_faults>)
 
 # The host-with-CAN path: inside the VM the kernel has CAN, so the runner
 # started there must detect it and run the command directly (unshare -n);

@@ -11,6 +11,7 @@
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
+#include <unistd.h>
 #include <time.h>
 
 #include <algorithm>
@@ -58,13 +59,44 @@ struct Cycle {
   double fx_n;
 };
 
-pid_t spawn_peer(const std::vector<std::string>& args) {
+struct Peer {
+  pid_t pid = -1;
+  int out_fd = -1;  // the peer's stdout (its counters at exit)
+};
+
+Peer spawn_peer(const std::vector<std::string>& args) {
   std::vector<char*> argv;
   for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
-  pid_t pid = -1;
-  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return -1;
-  return pid;
+  int fds[2];
+  if (pipe(fds) != 0) return {};
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, fds[1], STDOUT_FILENO);
+  posix_spawn_file_actions_addclose(&actions, fds[0]);
+  Peer p;
+  if (posix_spawn(&p.pid, argv[0], &actions, nullptr, argv.data(), environ) != 0) p.pid = -1;
+  posix_spawn_file_actions_destroy(&actions);
+  close(fds[1]);
+  p.out_fd = fds[0];
+  return p;
+}
+
+// Waits for the peer, echoes its output, returns its exit status and its
+// longest stall (max_step_gap_ms) in `stall_ms`.
+int finish_peer(const Peer& p, double& stall_ms) {
+  std::string out;
+  char buf[512];
+  for (ssize_t n; (n = read(p.out_fd, buf, sizeof buf)) > 0;) out.append(buf, static_cast<std::size_t>(n));
+  close(p.out_fd);
+  int wstatus = 0;
+  waitpid(p.pid, &wstatus, 0);
+  std::printf("%s", out.c_str());
+  stall_ms = -1.0;
+  if (const auto at = out.find("max_step_gap_ms="); at != std::string::npos) {
+    stall_ms = std::stod(out.substr(at + 16));
+  }
+  return wstatus;
 }
 
 TEST(CanPeerHil, LoopRegulatesAndEveryInjectedFaultIsDetectedAndRecovered) {
@@ -91,14 +123,16 @@ TEST(CanPeerHil, LoopRegulatesAndEveryInjectedFaultIsDetectedAndRecovered) {
   cnc.configure();
 
   const std::int64_t t0 = now_ns() + 500 * kMs;  // the peer's t = 0, shared clock
-  std::vector<std::string> args = {CNCFNN_CANPEER_PATH, "--interface", "vcan0", "--duration",
+  // The profile plant: its gain (7.5 N per % override) is what this test's
+  // integral controller is tuned for.
+  std::vector<std::string> args = {CNCFNN_CANPEER_PATH, "--plant", "profile", "--interface", "vcan0", "--duration",
                                    std::to_string(total_s), "--start-at-ns", std::to_string(t0)};
   for (const auto& w : windows) {
     args.push_back("--fault");
     args.push_back(w.spec + ",start=" + std::to_string(w.start_s) + ",duration=" + std::to_string(w.duration_s));
   }
-  const pid_t peer = spawn_peer(args);
-  ASSERT_GT(peer, 0) << "could not start " << CNCFNN_CANPEER_PATH;
+  const Peer peer = spawn_peer(args);
+  ASSERT_GT(peer.pid, 0) << "could not start " << CNCFNN_CANPEER_PATH;
 
   timespec next{};
   next.tv_sec = static_cast<time_t>(t0 / kS);
@@ -148,9 +182,10 @@ TEST(CanPeerHil, LoopRegulatesAndEveryInjectedFaultIsDetectedAndRecovered) {
     clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
   }
   cnc.deactivate();
-  int wstatus = 0;
-  ASSERT_EQ(waitpid(peer, &wstatus, 0), peer);
+  double peer_stall_ms = 0.0;
+  const int wstatus = finish_peer(peer, peer_stall_ms);
   EXPECT_TRUE(WIFEXITED(wstatus) && WEXITSTATUS(wstatus) == 0) << "peer exit status " << wstatus;
+  ASSERT_GE(peer_stall_ms, 0.0) << "the peer did not report its stalls";
 
   auto mean_force = [&](double a, double b) {
     double s = 0;
@@ -185,12 +220,15 @@ TEST(CanPeerHil, LoopRegulatesAndEveryInjectedFaultIsDetectedAndRecovered) {
     }
   }
   // Under TCG emulation on a shared host a process can stall for tens of ms
-  // (HIL-NOTES: frame latency up to 145 ms on a loaded host). The loop's own
-  // longest stall between the fault's start and its detection is added to the
-  // bound (a stalled loop cannot detect anything), plus 20 ms for the peer
-  // process's stalls, which the loop cannot see. On a host with CAN: + 1 ms.
-  const double slack_ms = (mode && std::string(mode) == "host") ? 1.0 : 20.0;
-  std::printf("HIL-TIMING run mode %s, detection slack %.0f ms\n", mode ? mode : "unknown", slack_ms);
+  // (HIL-NOTES: frame latency up to 145 ms on a loaded host). Added to the
+  // bound: the loop's own longest stall between the fault's start and its
+  // detection (a stalled loop cannot detect anything) and the peer's longest
+  // stall in the run (a stalled peer sends its faulty frames late), plus 5 ms.
+  // On a host with CAN neither is added: + 1 ms.
+  const bool on_can_host = mode && std::string(mode) == "host";
+  const double slack_ms = on_can_host ? 1.0 : 5.0 + peer_stall_ms;
+  std::printf("HIL-TIMING run mode %s, peer's longest stall %.1f ms, detection slack %.1f ms\n",
+              mode ? mode : "unknown", peer_stall_ms, slack_ms);
   for (const auto& w : windows) {
     const double end_s = w.start_s + w.duration_s;
     double detect_s = -1.0;
@@ -228,7 +266,7 @@ TEST(CanPeerHil, LoopRegulatesAndEveryInjectedFaultIsDetectedAndRecovered) {
                 "it ended, flags 0x%03x, override rises while faulted: %d, loop stall before detection %.1f ms\n",
                 w.name, detect_s * 1000, w.limit_ms, recover_s * 1000, seen, rises, max_gap_ms);
     EXPECT_GE(detect_s, 0.0) << w.name << " not detected";
-    EXPECT_LE(detect_s * 1000, w.limit_ms + max_gap_ms + slack_ms) << w.name;
+    EXPECT_LE(detect_s * 1000, w.limit_ms + (on_can_host ? 0.0 : max_gap_ms) + slack_ms) << w.name;
     EXPECT_GE(recover_s, 0.0) << w.name << " did not recover";
     EXPECT_LE(recover_s, 0.200) << w.name;
     EXPECT_EQ(rises, 0) << w.name << ": override rose during the fault";
@@ -239,6 +277,95 @@ TEST(CanPeerHil, LoopRegulatesAndEveryInjectedFaultIsDetectedAndRecovered) {
               static_cast<unsigned long long>(force.stats().frames_lost),
               static_cast<unsigned long long>(force.stats().stream_timeouts),
               static_cast<unsigned long long>(force.stats().rx_budget_hits));
+}
+
+// The peer with the simulated machine (sim::MachineModel of the paper's
+// scenario): cutting force arrives over the bus, an override command is
+// applied with the FANUC timing and shows in the status frames and the force.
+TEST(CanPeerHil, MachinePlantFollowsOverrideCommandsOverTheBus) {
+  SocketCanConfig cfg;
+  cfg.interface = "vcan0";
+  SocketCanForceSource force(cfg);
+  SocketCanCncInterface cnc(cfg);
+  force.configure();
+  cnc.configure();
+  const double total_s = 4.0;
+  // The machine model (scenario, materials) takes a while to build in a loaded VM.
+  const std::int64_t t0 = now_ns() + 1500 * kMs;
+  const Peer peer = spawn_peer({CNCFNN_CANPEER_PATH, "--plant", "machine", "--path-start-mm", "12", "--ad-scan-rate", "2000",
+                                 "--interface", "vcan0", "--duration", std::to_string(total_s), "--start-at-ns",
+                                 std::to_string(t0)});
+  ASSERT_GT(peer.pid, 0);
+  timespec next{};
+  next.tv_sec = static_cast<time_t>(t0 / kS);
+  next.tv_nsec = static_cast<long>(t0 % kS);
+  clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
+  force.activate();
+  cnc.activate();
+  ForceBlock block;
+  CncState state;
+  double sum_full = 0, sum_half = 0;
+  int n_full = 0, n_half = 0;
+  double applied_after_ms = -1.0;
+  double feed_full = 0.0, feed_half = 0.0;
+  const double command_at_s = 2.0;
+  while (true) {
+    const std::int64_t now = now_ns();
+    const double t_s = static_cast<double>(now - t0) / kS;
+    if (t_s > total_s - 0.05) break;
+    (void)force.read(now, block);
+    const Status cs = cnc.read(now, state);
+    for (std::size_t i = 0; i < block.count; ++i) {
+      const double f = std::hypot(block.samples[i].fx_n, block.samples[i].fy_n);
+      if (t_s >= 1.5 && t_s < 2.0) {
+        sum_full += f;
+        ++n_full;
+      } else if (t_s >= 3.5) {
+        sum_half += f;
+        ++n_half;
+      }
+    }
+    if (cs == Status::kOk && t_s < command_at_s) feed_full = state.actual_feed_mm_per_min;
+    if (cs == Status::kOk && t_s >= 3.5) feed_half = state.actual_feed_mm_per_min;
+    if (t_s >= command_at_s && applied_after_ms < 0 && state.applied_override_pct == 50) {
+      applied_after_ms = (t_s - command_at_s) * 1000;
+    }
+    (void)cnc.write(now, {t_s < command_at_s ? 100 : 50, false});
+    next.tv_nsec += 1000000;
+    if (next.tv_nsec >= 1000000000) {
+      next.tv_nsec -= 1000000000;
+      ++next.tv_sec;
+    }
+    clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
+  }
+  double peer_stall_ms = 0.0;
+  const int wstatus = finish_peer(peer, peer_stall_ms);
+  EXPECT_TRUE(WIFEXITED(wstatus) && WEXITSTATUS(wstatus) == 0) << "peer exit status " << wstatus;
+  // 500 samples are due in each window; under TCG on a loaded host the
+  // peer's machine model falls behind real time (then sends in bursts), so
+  // only a usable number is required here.
+  ASSERT_GT(n_full, 50);
+  ASSERT_GT(n_half, 50);
+  const double full = sum_full / n_full;
+  const double half = sum_half / n_half;
+  std::printf("HIL-TIMING machine plant: mean |Fxy| %.0f N at 100 %%, %.0f N at 50 %%; feed %.0f -> %.0f mm/min; "
+              "50 %% reported applied %.1f ms after the command; %d + %d samples in the two 0.5 s windows, "
+              "%llu frames rejected\n",
+              full, half, feed_full, feed_half, applied_after_ms, n_full, n_half,
+              static_cast<unsigned long long>(force.stats().rejected_total()));
+  EXPECT_GT(full, 50.0);
+  EXPECT_LT(half, 0.8 * full);
+  EXPECT_NEAR(feed_full, 140.0, 3.0);
+  EXPECT_NEAR(feed_half, 70.0, 3.0);
+  // One PMC scan (8 ms) to latch, one status period (8 ms) to report, frame
+  // latency. Under TCG the peer's machine model (10 kHz A/D scans) competes
+  // with everything else on the host and has been seen 250 ms late: there the
+  // test only requires the command to be applied within a second.
+  const char* mode = std::getenv("CNCFNN_HIL_RUN_MODE");
+  const bool on_can_host = mode && std::string(mode) == "host";
+  std::printf("HIL-TIMING machine plant: peer's longest stall %.1f ms\n", peer_stall_ms);
+  EXPECT_GE(applied_after_ms, 0.0);
+  EXPECT_LE(applied_after_ms, on_can_host ? 8.0 + 8.0 + 2.0 + 2.0 : 1000.0);
 }
 
 }  // namespace
