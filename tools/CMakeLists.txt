@@ -8,6 +8,12 @@ find_package(CLI11 CONFIG QUIET)
 add_executable(fnnctl fnnctl.cpp)
 target_link_libraries(fnnctl PRIVATE cncfnn_core cncfnn_model_store)
 cncfnn_set_warnings(fnnctl)
+add_executable(cncfnn-leeteng cncfnn-leeteng.cpp)
+target_link_libraries(cncfnn-leeteng PRIVATE cncfnn_core)
+cncfnn_set_warnings(cncfnn-leeteng)
+add_executable(cncfnn-robot cncfnn-robot.cpp)
+target_link_libraries(cncfnn-robot PRIVATE cncfnn_sim_robot_experiment)
+cncfnn_set_warnings(cncfnn-robot)
 
 # CAN bus peer (dynamometer node + FANUC gateway) for HIL tests.
 add_executable(cncfnn-canpeer cncfnn-canpeer.cpp)
