@@ -17,12 +17,13 @@ void positive(std::vector<std::string>& out, const char* name, double v, double 
   }
 }
 
-FnnShape controller_shape(TNorm tnorm) {
+FnnShape controller_shape(const FnnFeedControllerConfig& c) {
   FnnShape s;
   s.inputs = 2;
   s.terms = 7;
   s.outputs = 1;
-  s.tnorm = tnorm;
+  s.tnorm = c.tnorm;
+  s.membership = c.membership;
   return s;
 }
 
@@ -75,14 +76,14 @@ std::vector<std::string> FnnFeedControllerConfig::problems() const {
 }
 
 FnnModel FnnFeedControllerConfig::default_model() const {
-  return make_default_model(controller_shape(tnorm),
+  return make_default_model(controller_shape(*this),
                             {kUniverse / error_range_n, kUniverse / error_rate_range_n_per_s},
                             {output_gain_pct});
 }
 
 FnnFeedController::FnnFeedController(const FnnFeedControllerConfig& config)
     : config_(validated(config)),
-      network_(controller_shape(config.tnorm), config_.default_model().params),
+      network_(controller_shape(config_), config_.default_model().params),
       learner_(network_, config_.learning_config),
       we_initial_(network_.params().we),
       good_params_(network_.params()) {}

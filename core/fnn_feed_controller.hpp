@@ -49,6 +49,7 @@ namespace cncfnn::core {
 struct FnnFeedControllerConfig {
   bool learning = true;                     ///< false: the fixed Table-1 fuzzy controller
   TNorm tnorm = TNorm::kMin;
+  MembershipKind membership = MembershipKind::kGaussian;  ///< plain Gaussian or Lee-Teng FNN5 terms
   double period_s = 0.008;                  ///< controller step period the gains are meant for
   double error_range_n = 300.0;             ///< |e| at the universe edge: wa_e = 6 / range
   double error_rate_range_n_per_s = 20000.0;  ///< |ec| at the universe edge

@@ -172,6 +172,13 @@ std::string model_to_text(const FnnModel& m) {
     put_row(s, m.params.sigma.row(i));
     s += "\n";
   }
+  if (m.shape.membership == MembershipKind::kFnn5) {
+    for (Eigen::Index r = 0; r < m.params.w23.rows(); ++r) {
+      s.append("w23 ").append(std::to_string(r));
+      put_row(s, m.params.w23.row(r));
+      s += "\n";
+    }
+  }
   s += "wf";
   put_row(s, m.params.wf);
   s += "\n";
@@ -245,6 +252,14 @@ FnnModel model_from_text(std::string_view text, std::string_view source) {
     p.expect_line("sigma");
     if (p.integer(1, i, i) != i) p.fail("sigma rows out of order");
     p.read_row(m.params.sigma.row(i), 2);
+  }
+  if (m.shape.membership == MembershipKind::kFnn5) {
+    const long rows = static_cast<long>(m.params.w23.rows());
+    for (long r = 0; r < rows; ++r) {
+      p.expect_line("w23");
+      if (p.integer(1, r, r) != r) p.fail("w23 rows out of order");
+      p.read_row(m.params.w23.row(r), 2);
+    }
   }
   (void)t;
   p.expect_line("wf");

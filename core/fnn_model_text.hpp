@@ -7,6 +7,7 @@
 //   wa <n values>
 //   centre <i> <T values>            one line per input
 //   sigma <i> <T values>             one line per input
+//   w23 <r> <N values>               FNN5 terms only: row r = i T + j, N = kFnn5Components
 //   wf <m values>
 //   we <k> <S values>                one line per output
 //   we_initial <k> <S values>        one line per output

@@ -20,12 +20,13 @@ namespace {
 using namespace cncfnn;
 
 int cmd_init(const std::string& out, double error_range_n, double rate_range, double output_gain,
-             const std::string& tnorm) {
+             const std::string& tnorm, const std::string& membership) {
   core::FnnFeedControllerConfig c;
   c.error_range_n = error_range_n;
   c.error_rate_range_n_per_s = rate_range;
   c.output_gain_pct = output_gain;
   c.tnorm = tnorm == "product" ? core::TNorm::kProduct : core::TNorm::kMin;
+  c.membership = membership == "fnn5" ? core::MembershipKind::kFnn5 : core::MembershipKind::kGaussian;
   config::save_model_atomic(out, c.default_model());
   return 0;
 }
@@ -107,6 +108,7 @@ int main(int argc, char** argv) {
   std::string out, file;
   double error_range = 300.0, rate_range = 20000.0, output_gain = 0.5;
   std::string tnorm = "min";
+  std::string membership = "gaussian";
   auto* init = app.add_subcommand("init", "write the default model (paper's Table 1)");
   init->add_option("--out", out, "model file to write")->required();
   init->add_option("--error-range-n", error_range, "|e| at the universe edge (N)")->check(CLI::PositiveNumber);
@@ -115,13 +117,15 @@ int main(int argc, char** argv) {
   init->add_option("--output-gain-pct", output_gain, "override change per universe unit per step (%)")
       ->check(CLI::PositiveNumber);
   init->add_option("--tnorm", tnorm, "layer D t-norm")->check(CLI::IsMember({"min", "product"}));
+  init->add_option("--membership", membership, "layer C terms: Gaussian or Lee-Teng FNN5")
+      ->check(CLI::IsMember({"gaussian", "fnn5"}));
   auto* eval = app.add_subcommand("eval", "read 'e ec' lines on stdin, print the output per line");
   eval->add_option("FILE", file, "model file")->required();
   auto* rules = app.add_subcommand("rules", "print the rule table (rows e, columns ec), * = moved");
   rules->add_option("FILE", file, "model file")->required();
   CLI11_PARSE(app, argc, argv);
   try {
-    if (*init) return cmd_init(out, error_range, rate_range, output_gain, tnorm);
+    if (*init) return cmd_init(out, error_range, rate_range, output_gain, tnorm, membership);
     if (*eval) return cmd_eval(file);
     if (*rules) return cmd_rules(file);
   } catch (const std::exception& e) {

@@ -89,6 +89,19 @@ TEST_F(ModelStore, RoundTripIsExact) {
   EXPECT_EQ(core::model_to_text(back), read(p));  // byte-identical re-save
 }
 
+TEST_F(ModelStore, Fnn5ModelRoundTripIsExactIncludingTheSmallGaussianWeights) {
+  core::FnnFeedControllerConfig c;
+  c.membership = core::MembershipKind::kFnn5;
+  core::FnnModel m = c.default_model();
+  m.params.w23(3, 4) += 0.125;  // a weight that differs from the Gaussian fit
+  const fs::path p = dir_ / "fnn5.model";
+  save_model_atomic(p, m);
+  const core::FnnModel back = load_model(p);
+  EXPECT_EQ(back.shape.membership, core::MembershipKind::kFnn5);
+  EXPECT_EQ(back.params.w23, m.params.w23);
+  EXPECT_THAT(read(p), HasSubstr("\nw23 13 "));
+}
+
 TEST_F(ModelStore, MissingFileNamesTheFile) {
   EXPECT_THROW(
       {

@@ -58,6 +58,20 @@ TEST_F(Fnnctl, EvalPrintsTheNetworkOutputWith17SignificantDigits) {
   EXPECT_EQ(r.out, expected);
 }
 
+TEST_F(Fnnctl, EvalWorksForAnFnn5Model) {
+  ASSERT_EQ(run("init --membership fnn5 --out " + model_.string()).status, 0);
+  const Result r = run("eval " + model_.string(), "120 -3000\n");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const cncfnn::core::FnnModel m = cncfnn::config::load_model(model_);
+  ASSERT_EQ(m.shape.membership, cncfnn::core::MembershipKind::kFnn5);
+  cncfnn::core::FnnNetwork net(m.shape, m.params);
+  Eigen::Vector2d x(120.0, -3000.0);
+  char line[64];
+  std::snprintf(line, sizeof line, "%.17g\n", net.forward(x)(0));
+  EXPECT_EQ(r.out, line);
+  EXPECT_EQ(run("rules " + model_.string()).status, 0);
+}
+
 TEST_F(Fnnctl, EvalRejectsABadLineNamingIt) {
   ASSERT_EQ(run("init --out " + model_.string()).status, 0);
   Result r = run("eval " + model_.string(), "1 2\n1 x\n");
