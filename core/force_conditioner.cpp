@@ -20,6 +20,7 @@ ForceConditioner::ForceConditioner(const ForceConditionerConfig& config) : confi
   time_s_.assign(n, 0.0);
   value_.assign(n, 0.0);
   max_queue_.assign(n, 0);
+  reset();
 }
 
 double ForceConditioner::tooth_period_s(double spindle_rpm, int teeth) noexcept {
@@ -32,6 +33,17 @@ void ForceConditioner::reset() noexcept {
   samples_ = 0;
   head_ = tail_ = max_head_ = max_tail_ = 0;
   window_sum_ = 0.0;
+  periods_ = 0;
+  next_boundary_s_ = config_.tooth_period_s;
+  period_value_n_ = 0.0;
+}
+
+std::uint64_t ForceConditioner::updates() const noexcept {
+  return config_.mode == ConditioningMode::kLowPass ? samples_ : periods_;
+}
+
+double ForceConditioner::period_value_n() const noexcept {
+  return config_.mode == ConditioningMode::kLowPass ? value_n_ : period_value_n_;
 }
 
 bool ForceConditioner::ready() const noexcept {
@@ -84,6 +96,13 @@ void ForceConditioner::add(double fx_n, double fy_n, double dt_s) noexcept {
   const std::size_t n = time_s_.size();
   value_n_ = config_.mode == ConditioningMode::kToothPeak ? value_[max_queue_[max_head_ % n] % n]
                                                           : window_sum_ / static_cast<double>(tail_ - head_);
+  // At a period boundary the window holds exactly the period just completed.
+  const double tolerance_s = config_.tooth_period_s * 1e-9;  // summed dt round-off
+  if (t_s_ >= next_boundary_s_ - tolerance_s) {
+    period_value_n_ = value_n_;
+    ++periods_;
+    while (next_boundary_s_ <= t_s_ + tolerance_s) next_boundary_s_ += config_.tooth_period_s;
+  }
 }
 
 }  // namespace cncfnn::core

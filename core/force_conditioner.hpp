@@ -55,6 +55,12 @@ class ForceConditioner {
   [[nodiscard]] bool ready() const noexcept;
   /// Samples accepted since reset.
   [[nodiscard]] std::uint64_t samples() const noexcept { return samples_; }
+  /// Tooth periods completed since reset (kLowPass: samples). Changes once per
+  /// period, for users that want one value per tooth (e.g. breakage detection).
+  [[nodiscard]] std::uint64_t updates() const noexcept;
+  /// The window value latched when the last tooth period completed: peak or
+  /// mean of exactly that period (kLowPass: same as force_n()). 0 before the first.
+  [[nodiscard]] double period_value_n() const noexcept;
   /// Samples skipped because fx, fy or dt was NaN or infinite.
   [[nodiscard]] std::uint64_t rejected_samples() const noexcept { return rejected_; }
   /// Samples that left the window early because it was full.
@@ -81,6 +87,9 @@ class ForceConditioner {
   std::uint64_t max_head_ = 0;
   std::uint64_t max_tail_ = 0;
   double window_sum_ = 0.0;
+  std::uint64_t periods_ = 0;        // completed tooth periods since reset
+  double next_boundary_s_ = 0.0;     // time at which the next period completes
+  double period_value_n_ = 0.0;
   // low-pass state
   double last_dt_s_ = -1.0;
   double alpha_ = 0.0;
