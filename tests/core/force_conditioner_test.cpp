@@ -100,6 +100,28 @@ TEST(ForceConditioner, WindowIsRightWhenThePeriodIsNotAMultipleOfDt) {
   check_against_batch(ConditioningMode::kToothMean, 1.0 / 60.0, 1.0 / 7000.0);
 }
 
+TEST(ForceConditioner, UpdatesCountTeethAndLatchEachPeriodsPeak) {
+  ForceConditioner c(cfg(ConditioningMode::kToothPeak));
+  EXPECT_EQ(c.updates(), 0u);
+  // Period k has peak 100 + 10 k.
+  for (int k = 0; k < 6; ++k) {
+    for (int i = 0; i < 500; ++i) {
+      c.add(0.0, (i == 250 ? 100.0 + 10.0 * k : 50.0), kDt);
+      if (i < 499) {
+        ASSERT_EQ(c.updates(), static_cast<std::uint64_t>(k)) << k << " " << i;
+      }
+    }
+    ASSERT_EQ(c.updates(), static_cast<std::uint64_t>(k + 1));
+    EXPECT_DOUBLE_EQ(c.period_value_n(), 100.0 + 10.0 * k);
+  }
+  // Between boundaries the latched value holds while the sliding one moves.
+  for (int i = 0; i < 300; ++i) c.add(0.0, 20.0, kDt);
+  EXPECT_DOUBLE_EQ(c.period_value_n(), 150.0);
+  EXPECT_DOUBLE_EQ(c.force_n(), 50.0);
+  c.reset();
+  EXPECT_EQ(c.updates(), 0u);
+}
+
 TEST(ForceConditioner, ToothMeanOfAHalfSineIsPeakOverPi) {
   ForceConditioner c(cfg(ConditioningMode::kToothMean));
   for (int i = 0; i < 500; ++i) c.add(pulse(i * kDt, 0.025, 750.0), 0.0, kDt);
