@@ -38,9 +38,9 @@ controller:
   checkpoint_period_s: 1.0   # healthy learning this long -> "last good model"
   fnn:
     tnorm: min               # min | product
-    error_range_n: 300
-    error_rate_range_n_per_s: 20000
-    output_gain_pct: 0.5
+    error_range_n: 200
+    error_rate_range_n_per_s: 3000
+    output_gain_pct: 3
     feedback_error_gain_pct_per_n: 0.015
     learning:
       cost: quadratic        # quadratic | quartic

@@ -62,6 +62,7 @@ std::vector<std::string> FnnFeedControllerConfig::problems() const {
   positive(p, "output_gain_pct", output_gain_pct, 100.0);
   positive(p, "feedback_error_gain_pct_per_n", feedback_error_gain_pct_per_n, 100.0);
   positive(p, "override_max_pct", override_max_pct, 254.0);
+  positive(p, "windup_tolerance_pct", windup_tolerance_pct, 50.0);
   if (!(reference_time_constant_s >= 0.0) || !(reference_time_constant_s <= 10.0)) {
     std::ostringstream s;
     s << "reference_time_constant_s = " << reference_time_constant_s << ": must be in [0, 10]";
@@ -92,10 +93,10 @@ std::string_view FnnFeedController::name() const noexcept {
   return config_.learning ? "fnn" : "fuzzy";
 }
 
-void FnnFeedController::reset(double /*override_pct*/) noexcept {
-  // The override is integrated from the CNC's applied value, so only the
-  // derivative input needs a fresh start.
+void FnnFeedController::reset(double override_pct) noexcept {
   have_last_force_ = false;
+  command_pct_ = override_pct;
+  have_command_ = std::isfinite(override_pct);
   history_count_ = 0;
 }
 
@@ -108,6 +109,7 @@ FeedControlOutput FnnFeedController::step(const FeedControlInput& in) noexcept {
     out.flags |= kControllerFlagBadInput;
     if (!std::isfinite(out.override_pct)) out.override_pct = 0.0;
     have_last_force_ = false;
+    have_command_ = false;
     return out;
   }
   const double e = in.force_n - in.reference_n;
@@ -138,7 +140,11 @@ FeedControlOutput FnnFeedController::step(const FeedControlInput& in) noexcept {
   }
   const double delta = network_.forward(x_)(0);
   if ((network_.forward_flags() & kForwardFlagBadInput) != 0) out.flags |= kControllerFlagBadInput;
-  out.override_pct = std::clamp(in.applied_override_pct + delta, 0.0, config_.override_max_pct);
+  const bool follows = have_command_ && std::abs(command_pct_ - in.applied_override_pct) <= config_.windup_tolerance_pct;
+  const double base = follows ? command_pct_ : in.applied_override_pct;
+  command_pct_ = std::clamp(base + delta, 0.0, config_.override_max_pct);
+  have_command_ = true;
+  out.override_pct = command_pct_;
   return out;
 }
 
@@ -190,6 +196,7 @@ void FnnFeedController::restore_checkpoint() noexcept {
   p.wf = good_params_.wf;
   learner_.reset();
   have_last_force_ = false;
+  have_command_ = false;
   history_count_ = 0;
 }
 

@@ -2,9 +2,13 @@
 // Feed-rate control with the Zhou FNN (Section 5 of the paper):
 //   inputs   e  = F_m - F_r              (N; sign convention of fnn_defaults.hpp)
 //            ec = (F_m,k - F_m,k-1) / dt (N/s; a rate, so wa does not hide dt)
-//   output   o  = override change this step (%), so the override register
-//            integrates it: V_com = V_k + dV_k (eq. 57), from the override the
-//            CNC actually applied (bumpless, no wind-up past the supervisor).
+//   output   o  = override change this step (%), integrated into the
+//            command: V_com = V_k + dV_k (eq. 57). V_k is the controller's own
+//            last command while the CNC follows it within windup_tolerance_pct,
+//            and the override the CNC actually applied otherwise (the
+//            supervisor clamped it, the CNC is on feed hold): bumpless and
+//            without wind-up, yet steps below the CNC's 1 % resolution are not
+//            rounded away each step.
 //   learning feedback-error learning: the output should have been lower by
 //            K_e r, so the learner's output error is -K_e r and E = (K_e r)^2/2
 //            (NOTES.md item 7: eps_ebp = 0.01 is about 9.4 N of error).
@@ -51,13 +55,14 @@ struct FnnFeedControllerConfig {
   TNorm tnorm = TNorm::kMin;
   MembershipKind membership = MembershipKind::kGaussian;  ///< plain Gaussian or Lee-Teng FNN5 terms
   double period_s = 0.008;                  ///< controller step period the gains are meant for
-  double error_range_n = 300.0;             ///< |e| at the universe edge: wa_e = 6 / range
-  double error_rate_range_n_per_s = 20000.0;  ///< |ec| at the universe edge
-  double output_gain_pct = 0.5;             ///< wf: override change per universe unit per step
+  double error_range_n = 200.0;             ///< |e| at the universe edge: wa_e = 6 / range
+  double error_rate_range_n_per_s = 3000.0;  ///< |ec| at the universe edge
+  double output_gain_pct = 3.0;             ///< wf: override change per universe unit per step
   double feedback_error_gain_pct_per_n = 0.015;  ///< K_e
   double reference_time_constant_s = 0.05;  ///< T_ref of the reference response
   int learning_delay_steps = 4;             ///< credit delay (about the dead time), 0..kMaxLearningDelay
   double override_max_pct = 254.0;          ///< request ceiling (the supervisor clamps again)
+  double windup_tolerance_pct = 1.5;        ///< own command kept while |command - applied| <= this
   CombinedLearningConfig learning_config = default_feed_learning_config();
 
   /// Every problem as "field = value: must be ..."; empty when valid.
@@ -105,6 +110,8 @@ class FnnFeedController final : public FeedController {
   Eigen::Matrix<double, 1, 1> out_err_{0.0};
   double last_force_n_ = 0.0;
   bool have_last_force_ = false;
+  double command_pct_ = 100.0;
+  bool have_command_ = false;
 };
 
 }  // namespace cncfnn::core

@@ -72,9 +72,9 @@ constant:
   override_pct: 100
 fnn:
   tnorm: min
-  error_range_n: 300
-  error_rate_range_n_per_s: 20000
-  output_gain_pct: 0.5
+  error_range_n: 200
+  error_rate_range_n_per_s: 3000
+  output_gain_pct: 3
   feedback_error_gain_pct_per_n: 0.015
   reference_time_constant_ms: 50
   learning_delay_steps: 4

@@ -112,6 +112,28 @@ TEST(FnnFeedController, WithoutTrustRegionsTheRuleTableWindsUpOverALongRun) {
   EXPECT_GT(worst_settled_error_over_long_run(c), 0.2 * 750.0);
 }
 
+TEST(FnnFeedController, StepsBelowTheCncResolutionAccumulateInsteadOfBeingRoundedAway) {
+  FnnFeedControllerConfig c;
+  c.learning = false;
+  FnnFeedController ctl(c);
+  ctl.reset(100.0);
+  // A small steady error asks for well under 1 % per step; the CNC applies whole percent.
+  double applied = 100.0, command = 100.0;
+  for (int k = 0; k < 200; ++k) {
+    FeedControlInput in{760.0, 750.0, applied, 0.008, false};
+    command = ctl.step(in).override_pct;
+    applied = std::round(command);
+  }
+  EXPECT_LT(applied, 99.0);  // rounding the applied value each step would leave it at 100
+}
+
+TEST(FnnFeedController, FollowsTheAppliedOverrideWhenTheCncDoesNotFollowTheCommand) {
+  FnnFeedController ctl(FnnFeedControllerConfig{});
+  ctl.reset(100.0);
+  FeedControlInput in{750.0, 750.0, 40.0, 0.008, false};  // supervisor clamped to 40 %
+  EXPECT_NEAR(ctl.step(in).override_pct, 40.0, 1.0);
+}
+
 TEST(FnnFeedController, NonFiniteForceHoldsTheAppliedOverride) {
   FnnFeedController ctl(FnnFeedControllerConfig{});
   FeedControlInput in{std::numeric_limits<double>::quiet_NaN(), 750.0, 83.0, 0.008, true};
