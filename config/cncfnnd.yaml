@@ -15,6 +15,21 @@ rt:
 hal:
   force_source: emulated     # emulated | socketcan
   cnc: sim_fanuc             # sim_fanuc | socketcan
+  can:                       # socketcan backends (docs/can-protocol.md)
+    interface: vcan0
+    force_id: 272           # 0x110 (the strict reader takes decimal)
+    override_id: 288        # 0x120
+    status_id: 304          # 0x130
+    heartbeat_base_id: 1792 # 0x700; heartbeat ID = base + node
+    daemon_node: 1
+    dynamometer_node: 16     # 0x10
+    gateway_node: 32         # 0x20
+    force_timeout_us: 5000
+    status_timeout_us: 20000
+    heartbeat_timeout_us: 350000   # 0 = not monitored
+    heartbeat_period_us: 100000
+    max_counter_delta: 3
+    max_frames_per_read: 256
 
 simulation:                  # the machine behind the emulated/sim_fanuc backends
   scenario: default          # "default": the paper's set-up (sim::default_scenario); or a scenario file, relative to this file

@@ -46,12 +46,17 @@ std::shared_ptr<spdlog::logger> make_logger(const std::string& level) {
 
 hal::BackendConfig backend_config(const DaemonConfig& c) {
   hal::BackendConfig b;
-  if (c.hal.force_source != ForceBackend::kEmulated || c.hal.cnc != CncBackend::kSimFanuc) {
-    throw std::runtime_error("hal: the socketcan backends are not part of this build yet "
-                             "(hal.force_source: emulated and hal.cnc: sim_fanuc are)");
+  if (c.hal.force_source == ForceBackend::kSocketCan) {
+    b.force = hal::SocketCanForceConfig{c.hal.can};
+  } else {
+    b.force = c.simulation.injection;
   }
-  b.force = c.simulation.injection;
-  b.cnc = hal::SimFanucConfig{};
+  if (c.hal.cnc == CncBackend::kSocketCan) {
+    b.cnc = hal::SocketCanCncConfig{c.hal.can};
+  } else {
+    b.cnc = hal::SimFanucConfig{};
+  }
+  if (c.hal.force_source == ForceBackend::kSocketCan && c.hal.cnc == CncBackend::kSocketCan) return b;
   const sim::Scenario scenario =
       c.simulation.scenario == "default" ? sim::default_scenario() : sim::load_scenario(c.simulation.scenario);
   b.machine.machine = scenario.machine;
@@ -201,7 +206,6 @@ int run(const DaemonConfig& cfg, const DaemonOptions& opt, spdlog::logger& log) 
     ModelSnapshot like;
     like.params = m.params;
     like.learner = m.learner;
-    like.covariance = m.covariance.at(0);
     mailbox = std::make_unique<ModelMailbox>(like);
   }
   LcmPublisher lcm(cfg.telemetry.lcm_url,
@@ -292,7 +296,7 @@ int run(const DaemonConfig& cfg, const DaemonOptions& opt, spdlog::logger& log) 
       if (const ModelSnapshot* s = mailbox->try_read()) {
         lcm.publish(to_lcm_model(s->params, s->learner, s->t_ns, controller_name));
         if (now >= next_save_ns) {
-          core::FnnModel m{persist->shape, s->params, persist->we_initial, s->learner, {s->covariance}};
+          core::FnnModel m{persist->shape, s->params, persist->we_initial, s->learner, {}};
           try {
             config::save_model_atomic(persist->file, m);
             log.info("model saved to {}", persist->file.string());

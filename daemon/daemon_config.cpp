@@ -30,6 +30,25 @@ void read_hal(ConfigNode n, HalConfig& c) {
   c.force_source = n.get_enum<ForceBackend>(
       "force_source", {{"emulated", ForceBackend::kEmulated}, {"socketcan", ForceBackend::kSocketCan}});
   c.cnc = n.get_enum<CncBackend>("cnc", {{"sim_fanuc", CncBackend::kSimFanuc}, {"socketcan", CncBackend::kSocketCan}});
+  // Rejected values fall back to the defaults, so the cross checks below
+  // (distinct IDs and nodes, timeouts) only report real problems.
+  ConfigNode can = n.child("can");
+  hal::SocketCanConfig& k = c.can;
+  k.interface = can.get<std::string>("interface");
+  k.force_id = can.get<std::uint32_t>("force_id", Range::closed(0, 0x7FF), k.force_id);
+  k.override_id = can.get<std::uint32_t>("override_id", Range::closed(0, 0x7FF), k.override_id);
+  k.status_id = can.get<std::uint32_t>("status_id", Range::closed(0, 0x7FF), k.status_id);
+  k.heartbeat_base_id = can.get<std::uint32_t>("heartbeat_base_id", Range::closed(0, 0x7FF), k.heartbeat_base_id);
+  k.daemon_node = can.get<std::uint32_t>("daemon_node", Range::closed(0, 127), k.daemon_node);
+  k.dynamometer_node = can.get<std::uint32_t>("dynamometer_node", Range::closed(0, 127), k.dynamometer_node);
+  k.gateway_node = can.get<std::uint32_t>("gateway_node", Range::closed(0, 127), k.gateway_node);
+  k.force_timeout_us = can.get<std::int64_t>("force_timeout_us", Range::closed(1, 10'000'000), k.force_timeout_us);
+  k.status_timeout_us = can.get<std::int64_t>("status_timeout_us", Range::closed(1, 10'000'000), k.status_timeout_us);
+  k.heartbeat_timeout_us = can.get<std::int64_t>("heartbeat_timeout_us", Range::closed(0, 10'000'000), k.heartbeat_timeout_us);
+  k.heartbeat_period_us = can.get<std::int64_t>("heartbeat_period_us", Range::closed(1, 10'000'000), k.heartbeat_period_us);
+  k.max_counter_delta = can.get<std::uint32_t>("max_counter_delta", Range::closed(1, 15), k.max_counter_delta);
+  k.max_frames_per_read = can.get<std::uint32_t>("max_frames_per_read", Range::closed(1, 100'000), k.max_frames_per_read);
+  for (const auto& problem : hal::validate(k, "hal.can")) can.fail("", problem);
 }
 
 void read_simulation(ConfigNode n, SimulationConfig& c, const std::string& config_file) {

@@ -12,6 +12,7 @@
 #include "core/safety_supervisor.hpp"
 #include "daemon/rt_setup.hpp"
 #include "hal/emulated_force_source.hpp"
+#include "hal/socketcan_config.hpp"
 
 namespace cncfnn::daemon {
 
@@ -28,6 +29,7 @@ struct LoopConfig {
 struct HalConfig {
   ForceBackend force_source = ForceBackend::kEmulated;
   CncBackend cnc = CncBackend::kSimFanuc;
+  hal::SocketCanConfig can;  ///< used by the socketcan backends
 };
 
 /// The embedded machine behind the `emulated` and `sim_fanuc` backends.

@@ -44,7 +44,7 @@ DaemonCycle::DaemonCycle(const DaemonConfig& config, const CycleWiring& wiring)
     : config_(config),
       wiring_(wiring),
       conditioner_(conditioner_config(config.conditioning, config.conditioning.mode)),
-      tooth_peaks_(conditioner_config(config.conditioning, core::ConditioningMode::kToothPeak)),
+      tooth_peaks_(core::ForceConditioner::tooth_period_s(config.conditioning.spindle_rpm, config.conditioning.teeth)),
       supervisor_(config.supervisor),
       controller_period_s_(static_cast<double>(config.controller.period_us) * 1e-6),
       snapshot_period_ns_(static_cast<std::int64_t>(config.telemetry.model_period_s * 1e9)) {
@@ -69,7 +69,7 @@ DaemonCycle::BlockStats DaemonCycle::condition(const hal::ForceBlock& block, std
     st.raw_min_n = std::min(st.raw_min_n, r);
     st.raw_max_n = std::max(st.raw_max_n, r);
     conditioner_.add(s.fx_n, s.fy_n, dt);
-    tooth_peaks_.add(s.fx_n, s.fy_n, dt);
+    tooth_done_ = tooth_peaks_.add(s.fx_n, s.fy_n, dt) || tooth_done_;
   }
   if (!std::isfinite(st.raw_newest_n)) {
     st.raw_min_n = st.raw_newest_n;
@@ -145,7 +145,6 @@ void DaemonCycle::maybe_snapshot(std::int64_t now_ns) noexcept {
   slot->params.we = p.we;
   slot->params.wf = p.wf;
   slot->learner = wiring_.fnn->learner().state();
-  slot->covariance = wiring_.fnn->learner().rls(0).covariance();
   slot->t_ns = now_ns;
   wiring_.mailbox->publish();
   next_snapshot_ns_ = now_ns + snapshot_period_ns_;
@@ -167,10 +166,10 @@ bool DaemonCycle::run_cycle(const CycleContext& ctx) noexcept {
   in.fresh = block_.count > 0 && (force_status == hal::Status::kOk || force_status == hal::Status::kFault);
   in.sensor_causes = sensor_causes_from_hal(block_.fault_flags);
   if (force_status == hal::Status::kNotActive) in.sensor_causes |= core::kSensorCauseOther;
-  if (tooth_peaks_.updates() != last_tooth_updates_) {
-    last_tooth_updates_ = tooth_peaks_.updates();
+  if (tooth_done_) {
+    tooth_done_ = false;
     in.tooth_peak_valid = true;
-    in.tooth_peak_n = tooth_peaks_.force_n();
+    in.tooth_peak_n = tooth_peaks_.peak_n();
   }
   // Without a valid CNC state nothing may be assumed to run.
   in.cycle_running = cnc_status == hal::Status::kOk && cnc_state_.cycle_running;

@@ -18,6 +18,7 @@
 #include "daemon/rt_loop.hpp"
 #include "daemon/spsc_channel.hpp"
 #include "daemon/telemetry_record.hpp"
+#include "daemon/tooth_peak_tracker.hpp"
 #include "hal/cnc_interface.hpp"
 #include "hal/force_source.hpp"
 
@@ -66,7 +67,8 @@ class DaemonCycle final : public RtCycle {
   DaemonConfig config_;
   CycleWiring wiring_;
   core::ForceConditioner conditioner_;
-  core::ForceConditioner tooth_peaks_;  // always per-tooth peaks, for breakage detection
+  ToothPeakTracker tooth_peaks_;  // one peak per tooth period, for breakage detection
+  bool tooth_done_ = false;       // a tooth period completed in this block
   core::SafetySupervisor supervisor_;
   CycleCounters counters_;
 
@@ -74,7 +76,6 @@ class DaemonCycle final : public RtCycle {
   hal::CncState cnc_state_{};
   core::FeedControlOutput held_out_{};
   std::int64_t last_block_ns_ = -1;
-  std::uint64_t last_tooth_updates_ = 0;
   double controller_period_s_;
   double controller_due_s_ = 0.0;
   double healthy_s_ = 0.0;

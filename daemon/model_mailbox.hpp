@@ -13,10 +13,13 @@
 
 namespace cncfnn::daemon {
 
+/// The RLS covariance is not part of it: RecursiveLeastSquares::covariance()
+/// builds the full matrix (allocates). Periodic saves therefore carry no
+/// covariance (a load starts SN from Q_0); the save at shutdown, after the
+/// real-time thread has ended, carries it.
 struct ModelSnapshot {
   core::FnnParams params;
   core::LearnerState learner;
-  Eigen::MatrixXd covariance;
   std::int64_t t_ns = 0;
 };
 

@@ -8,7 +8,7 @@ add_library(cncfnn_hal STATIC
   backend_factory.cpp
 )
 target_include_directories(cncfnn_hal PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(cncfnn_hal PUBLIC cncfnn_core cncfnn_sim)
+target_link_libraries(cncfnn_hal PUBLIC cncfnn_core cncfnn_sim cncfnn_hal_socketcan)
 cncfnn_set_warnings(cncfnn_hal)
 # hal targets
 

@@ -11,14 +11,22 @@
 #include "hal/embedded_machine.hpp"
 #include "hal/emulated_force_source.hpp"
 #include "hal/force_source.hpp"
+#include "hal/socketcan_config.hpp"
 
 namespace cncfnn::hal {
 
 /// `sim_fanuc` needs nothing beyond the embedded machine.
 struct SimFanucConfig {};
+/// `socketcan` on either side (docs/can-protocol.md).
+struct SocketCanForceConfig {
+  SocketCanConfig can;
+};
+struct SocketCanCncConfig {
+  SocketCanConfig can;
+};
 
-using ForceSourceConfig = std::variant<EmulatedForceConfig>;
-using CncConfig = std::variant<SimFanucConfig>;
+using ForceSourceConfig = std::variant<EmulatedForceConfig, SocketCanForceConfig>;
+using CncConfig = std::variant<SimFanucConfig, SocketCanCncConfig>;
 
 struct BackendConfig {
   ForceSourceConfig force = EmulatedForceConfig{};

@@ -22,7 +22,8 @@ cncfnn_add_test(test_daemon_cycle_allocation
 set_target_properties(test_daemon_cycle_allocation PROPERTIES ENABLE_EXPORTS ON)
 target_compile_definitions(test_daemon_cycle_allocation PRIVATE CNCFNN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 cncfnn_add_test(test_daemon_integration SOURCES daemon_integration_test.cpp
-  LIBS cncfnn_lcmtypes cncfnn_model_store cncfnn_core Threads::Threads LABELS integration)
+  LIBS cncfnn_lcmtypes cncfnn_model_store cncfnn_core cncfnn_sim Threads::Threads LABELS integration)
 target_compile_definitions(test_daemon_integration PRIVATE
   CNCFNN_SOURCE_DIR="${PROJECT_SOURCE_DIR}" CNCFNND_PATH="$<TARGET_FILE:cncfnnd>")
 add_dependencies(test_daemon_integration cncfnnd)
+cncfnn_add_test(test_tooth_peak_tracker SOURCES tooth_peak_tracker_test.cpp LIBS cncfnn_daemon_rt)

@@ -25,7 +25,13 @@ std::atomic<std::uint64_t> g_locks{0};
 thread_local bool t_counting = false;
 
 inline void count_alloc() noexcept {
-  if (t_counting) g_allocs.fetch_add(1, std::memory_order_relaxed);
+  if (t_counting) {
+    g_allocs.fetch_add(1, std::memory_order_relaxed);
+    // Debugging aid: CNCFNN_ABORT_ON_RT_ALLOC=1 stops at the first counted
+    // allocation so a debugger shows who made it.
+    static const bool abort_on = std::getenv("CNCFNN_ABORT_ON_RT_ALLOC") != nullptr;
+    if (abort_on) std::abort();
+  }
 }
 inline void count_lock() noexcept {
   if (t_counting) g_locks.fetch_add(1, std::memory_order_relaxed);

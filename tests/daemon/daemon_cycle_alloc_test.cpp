@@ -46,7 +46,7 @@ TEST(DaemonCycleAllocation, FullCycleWithLearningAllocatesNothingAndTakesNoLockO
   hal::Backends hw = hal::make_backends(b);
   core::FnnFeedController fnn(cfg.controller.fnn);
   const core::FnnModel m = fnn.model();
-  ModelMailbox mailbox(ModelSnapshot{m.params, m.learner, m.covariance.at(0), 0});
+  ModelMailbox mailbox(ModelSnapshot{m.params, m.learner, 0});
   SpscChannel<TelemetryRecord> telemetry(8192);
   SpscChannel<EventRecord> events(1024);
   DaemonCycle cycle(cfg, CycleWiring{*hw.force, *hw.cnc, fnn, &fnn, telemetry, events, &mailbox});

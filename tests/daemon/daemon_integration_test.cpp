@@ -17,6 +17,7 @@
 
 #include "config/model_store.hpp"
 #include "core/safety_supervisor.hpp"
+#include "sim/scenario.hpp"
 #include "tests/daemon/daemon_process.hpp"
 #include "tests/daemon/lcm_capture.hpp"
 
@@ -86,7 +87,7 @@ class DaemonIntegration : public ::testing::Test {
 };
 
 // Mean conditioned force in control mode over records with t in [t0, t1).
-double mean_force_in_control(const std::vector<TimedStatus>& st, std::int64_t t0, std::int64_t t1) {
+[[maybe_unused]] double mean_force_in_control(const std::vector<TimedStatus>& st, std::int64_t t0, std::int64_t t1) {
   double sum = 0.0;
   int n = 0;
   for (const auto& s : st) {
@@ -103,7 +104,7 @@ TEST_F(DaemonIntegration, RegulatesPublishesAtTheLoopRateAndStopsSafelyOnSigterm
   ASSERT_TRUE(cap.good());
   DaemonProcess d(args(write_config(base_config())), dir_ / "out.log");
   ASSERT_TRUE(d.wait_for_output("backends active", 10.0)) << d.output();
-  sleep_s(12.0);  // tool enters the workpiece at about 3.8 s, then the FNN cuts and learns
+  sleep_s(18.0);  // air, then the shallow section (feed may pin at FMAX), then the deep one
   d.signal(SIGTERM);
   ASSERT_EQ(d.wait_exit(10.0), 0) << d.output();
   sleep_s(0.2);
@@ -134,13 +135,28 @@ TEST_F(DaemonIntegration, RegulatesPublishesAtTheLoopRateAndStopsSafelyOnSigterm
   std::vector<int> samples;
   for (const auto& x : st) samples.push_back(x.msg.samples);
   std::nth_element(samples.begin(), samples.begin() + static_cast<long>(samples.size() / 2), samples.end());
-  EXPECT_EQ(samples[samples.size() / 2], 20);  // 20 kS/s scans per 1 ms block (more after a late wake-up)
+  const int scans_per_ms = static_cast<int>(sim::default_scenario().machine.adc.scan_rate_hz / 1000.0);
+  EXPECT_EQ(samples[samples.size() / 2], scans_per_ms);  // one block per 1 ms (more after a late wake-up)
 
-  // Regulated towards 750 N: in control, the force stays near the reference
-  // (without control the 3 mm section would cut at about 930 N).
-  const double mean = mean_force_in_control(st, first.t_ns + 6'000'000'000LL, first.t_ns + 11'000'000'000LL);
-  EXPECT_GT(mean, 750.0 * 0.8) << d.output();
-  EXPECT_LT(mean, 750.0 * 1.2) << d.output();
+  // Regulated towards 750 N: wherever the override is not pinned at FMIN/FMAX,
+  // the force stays near the reference; pinned at FMAX, it is below it (the
+  // programmed feed cannot reach 750 N there) and the controller asks for more.
+  constexpr std::int32_t kClamped = core::kSupFlagClampedMin | core::kSupFlagClampedMax;
+  double sum_free = 0.0;
+  int n_free = 0;
+  int n_max_above = 0;
+  for (const auto& s : st) {
+    if (s.msg.mode != static_cast<int8_t>(core::SupervisorMode::kControl)) continue;
+    if ((s.msg.supervisor_flags & kClamped) == 0) {
+      sum_free += s.msg.force_n;
+      ++n_free;
+    } else if ((s.msg.supervisor_flags & core::kSupFlagClampedMax) != 0 && s.msg.force_n > 750.0 * 1.05) {
+      ++n_max_above;
+    }
+  }
+  ASSERT_GT(n_free, 1000) << d.output();
+  EXPECT_NEAR(sum_free / n_free, 750.0, 0.15 * 750.0) << d.output();
+  EXPECT_EQ(n_max_above, 0);
 
   // Safe state: the last records show the ramp to 0 % and the feed hold.
   EXPECT_TRUE(last.feed_hold);
@@ -218,15 +234,16 @@ TEST_F(DaemonIntegration, EveryKindOfBadConfigExitsWithCode2BeforeTouchingTheHar
 
 TEST_F(DaemonIntegration, SupervisorReactsEndToEndToStaleNanRailAndOverload) {
   std::string cfg = base_config();
-  // Tool in the material from about 3.8 s; one fault window each, then recovery.
+  // Tool in the material from about 6.5 s (15 mm of air at 140 mm/min); one
+  // fault window each while cutting, then recovery.
   cfg = replace_once(cfg, "  faults: []",
                      "  faults:\n"
-                     "    - {kind: stale, start_s: 5.0, duration_s: 0.3, value: 0}\n"
-                     "    - {kind: nan, start_s: 6.0, duration_s: 0.3, value: 0}\n"
-                     "    - {kind: rail, start_s: 7.0, duration_s: 0.3, value: 0}\n"
-                     "    - {kind: force_scale, start_s: 8.0, duration_s: 0.5, value: 3}");
+                     "    - {kind: stale, start_s: 7.5, duration_s: 0.3, value: 0}\n"
+                     "    - {kind: nan, start_s: 8.5, duration_s: 0.3, value: 0}\n"
+                     "    - {kind: rail, start_s: 9.5, duration_s: 0.3, value: 0}\n"
+                     "    - {kind: force_scale, start_s: 10.5, duration_s: 0.5, value: 3}");
   LcmCapture cap(url_);
-  DaemonProcess d(args(write_config(cfg), 9.5), dir_ / "out.log");
+  DaemonProcess d(args(write_config(cfg), 12.0), dir_ / "out.log");
   ASSERT_EQ(d.wait_exit(30.0), 0) << d.output();
   sleep_s(0.2);
   std::map<std::string, int> kinds;

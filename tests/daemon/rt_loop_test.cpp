@@ -79,7 +79,7 @@ TEST(RtLoop, RunsAtThePeriodAndStopsOnlyWhenTheCycleSaysSafe) {
   // Every deadline on the 1 ms grid: cycles run plus deadlines skipped span it exactly.
   EXPECT_EQ(cycle.last_deadline_ns - cycle.first_deadline_ns,
             static_cast<std::int64_t>(loop.cycles() - 1 + cycle.missed) * 1'000'000);
-  EXPECT_GE(loop.cycles(), 80u);
+  EXPECT_GE(loop.cycles() + cycle.missed, 90u);  // ~100 ms of 1 ms deadlines (run or skipped under load)
   EXPECT_EQ(loop.latency().count(), loop.cycles());
 }
 

@@ -38,3 +38,23 @@ TEST(BackendFactory, InvalidMachineIsRejectedBeforeAnythingIsActive) {
 
 }  // namespace
 }  // namespace cncfnn::hal
+
+namespace cncfnn::hal {
+namespace {
+
+TEST(BackendFactory, SocketCanIsSelectedThroughTheSameFactory) {
+  BackendConfig c;
+  c.machine = test::steady_slot_machine();
+  SocketCanConfig can;
+  can.interface = "cncfnn-none0";  // no such interface (and maybe no CAN at all here)
+  c.force = SocketCanForceConfig{can};
+  try {
+    Backends b = make_backends(c);
+    FAIL() << "configured a SocketCAN source on a missing interface";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("cncfnn-none0"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace cncfnn::hal
