@@ -14,6 +14,20 @@ using config::Range;
 
 constexpr double kBig = 1e9;
 
+// Reports a "prefix.key = value: rule" problem from a struct's own validator
+// at the key's position in the file (the reader adds "path.key = value: ").
+void fail_at_key(ConfigNode& n, const std::string& problem, const std::string& prefix) {
+  std::string rest = problem;
+  if (!prefix.empty() && rest.rfind(prefix, 0) == 0) rest = rest.substr(prefix.size());
+  const auto eq = rest.find(" = ");
+  const auto colon = rest.find(": ", eq == std::string::npos ? 0 : eq);
+  if (eq == std::string::npos || colon == std::string::npos) {
+    n.fail("", problem);
+    return;
+  }
+  n.fail(rest.substr(0, eq), rest.substr(colon + 2));
+}
+
 void read_loop(ConfigNode n, LoopConfig& c) { c.period_us = n.get<std::int64_t>("period_us", 100, 100'000); }
 
 void read_rt(ConfigNode n, RtSettings& c) {
@@ -48,7 +62,7 @@ void read_hal(ConfigNode n, HalConfig& c) {
   k.heartbeat_period_us = can.get<std::int64_t>("heartbeat_period_us", Range::closed(1, 10'000'000), k.heartbeat_period_us);
   k.max_counter_delta = can.get<std::uint32_t>("max_counter_delta", Range::closed(1, 15), k.max_counter_delta);
   k.max_frames_per_read = can.get<std::uint32_t>("max_frames_per_read", Range::closed(1, 100'000), k.max_frames_per_read);
-  for (const auto& problem : hal::validate(k, "hal.can")) can.fail("", problem);
+  for (const auto& problem : hal::validate(k, "hal.can")) fail_at_key(can, problem, "hal.can.");
 }
 
 void read_simulation(ConfigNode n, SimulationConfig& c, const std::string& config_file) {
@@ -102,7 +116,7 @@ void read_learning(ConfigNode n, core::CombinedLearningConfig& c) {
   c.initial_covariance = n.get<double>("initial_covariance", positive);
   c.min_sigma = n.get<double>("min_sigma", positive);
   c.consequent_limit = n.get<double>("consequent_limit", positive);
-  for (const auto& p : c.problems()) n.fail("", p);
+  for (const auto& p : c.problems()) fail_at_key(n, p, "");
 }
 
 void read_fnn(ConfigNode n, core::FnnFeedControllerConfig& c) {

@@ -108,6 +108,8 @@ INSTANTIATE_TEST_SUITE_P(
                 "state.model_file = ../x.txt: must be a file name, not a path"},
         BadCase{"required_rt_without_rt", "enabled: true", "enabled: false\n  required_x: 1",
                 "rt.required_x: unknown key"},
+        BadCase{"can_id_twice", "override_id: 288", "override_id: 272",
+                "hal.can.override_id = 272: CAN ID used twice"},
         BadCase{"duplicate_key", "  priority: 80", "  priority: 80\n  priority: 81", "duplicate key"}),
     [](const auto& info) { return std::string(info.param.name); });
 

@@ -57,6 +57,9 @@ class DaemonIntegration : public ::testing::Test {
     // A port of our own, so parallel tests do not hear each other.
     port_ = 20000 + static_cast<int>(std::hash<std::string>{}(info->name()) % 20000);
     url_ = "udpm://239.255.76.67:" + std::to_string(port_) + "?ttl=0";
+    // The listener gets a big socket buffer: on a loaded host a starved test
+    // thread must not lose datagrams (LCM over UDP does not retransmit).
+    capture_url_ = url_ + "&recv_buf_size=4194304";
   }
   void TearDown() override {
     if (!HasFailure()) fs::remove_all(dir_);
@@ -84,6 +87,7 @@ class DaemonIntegration : public ::testing::Test {
   fs::path dir_;
   int port_ = 0;
   std::string url_;
+  std::string capture_url_;
 };
 
 // Mean conditioned force in control mode over records with t in [t0, t1).
@@ -100,7 +104,7 @@ class DaemonIntegration : public ::testing::Test {
 }
 
 TEST_F(DaemonIntegration, RegulatesPublishesAtTheLoopRateAndStopsSafelyOnSigterm) {
-  LcmCapture cap(url_);
+  LcmCapture cap(capture_url_);
   ASSERT_TRUE(cap.good());
   DaemonProcess d(args(write_config(base_config())), dir_ / "out.log");
   ASSERT_TRUE(d.wait_for_output("backends active", 10.0)) << d.output();
@@ -175,7 +179,7 @@ TEST_F(DaemonIntegration, RegulatesPublishesAtTheLoopRateAndStopsSafelyOnSigterm
   EXPECT_GT(m.learner.updates, 100u);
 
   // Warm restart: the first snapshot (before any cutting) is the saved model.
-  LcmCapture cap2(url_);
+  LcmCapture cap2(capture_url_);
   DaemonProcess d2(args(dir_ / "cncfnnd.yaml", 2.0), dir_ / "out2.log");
   EXPECT_EQ(d2.wait_exit(15.0), 0) << d2.output();
   EXPECT_NE(d2.output().find("warm start from"), std::string::npos) << d2.output();
@@ -242,18 +246,39 @@ TEST_F(DaemonIntegration, SupervisorReactsEndToEndToStaleNanRailAndOverload) {
                      "    - {kind: nan, start_s: 8.5, duration_s: 0.3, value: 0}\n"
                      "    - {kind: rail, start_s: 9.5, duration_s: 0.3, value: 0}\n"
                      "    - {kind: force_scale, start_s: 10.5, duration_s: 0.5, value: 3}");
-  LcmCapture cap(url_);
+  LcmCapture cap(capture_url_);
   DaemonProcess d(args(write_config(cfg), 12.0), dir_ / "out.log");
   ASSERT_EQ(d.wait_exit(30.0), 0) << d.output();
   sleep_s(0.2);
+  // Every reaction is an event: logged by the daemon (authoritative) and
+  // published on CNCFNN_EVENT (UDP: best effort).
+  std::map<std::string, int> logged;
+  std::istringstream log(d.output());
+  int logged_total = 0;
+  for (std::string line; std::getline(log, line);) {
+    const auto at = line.find("event ");
+    if (at == std::string::npos) continue;
+    const auto end = line.find(' ', at + 6);
+    logged[line.substr(at + 6, end - at - 6)]++;
+    ++logged_total;
+  }
+  EXPECT_EQ(logged["sensor_stale"], 1) << d.output();
+  EXPECT_EQ(logged["sensor_not_finite"], 1) << d.output();
+  EXPECT_EQ(logged["sensor_rail"], 1) << d.output();
+  EXPECT_EQ(logged["overload"], 1) << d.output();
+  EXPECT_EQ(logged["overload_feed_hold"], 1) << d.output();
+  EXPECT_GE(logged["fault_recovered"], 3) << d.output();
   std::map<std::string, int> kinds;
-  for (const auto& e : cap.events()) kinds[e.kind]++;
-  EXPECT_EQ(kinds["sensor_stale"], 1) << d.output();
-  EXPECT_EQ(kinds["sensor_not_finite"], 1) << d.output();
-  EXPECT_EQ(kinds["sensor_rail"], 1) << d.output();
-  EXPECT_EQ(kinds["overload"], 1) << d.output();
-  EXPECT_EQ(kinds["overload_feed_hold"], 1) << d.output();
-  EXPECT_GE(kinds["fault_recovered"], 3) << d.output();
+  for (const auto& e : cap.events()) {
+    kinds[e.kind]++;
+    EXPECT_GE(static_cast<int>(e.count), kinds[e.kind]) << e.kind;  // counted per kind (none lost: equal)
+  }
+  int received = 0;
+  for (const auto& [kind, n] : kinds) {
+    EXPECT_LE(n, logged[kind]) << kind;
+    received += n;
+  }
+  EXPECT_GE(received, logged_total * 9 / 10);
 
   // During each sensor fault the override never rises; overload cuts to FMIN at once.
   const auto st = cap.status();
