@@ -28,3 +28,4 @@ target_sources(cncfnn_core PRIVATE
   consequent_membership.cpp
   robust_neuro_fuzzy_controller.cpp
 )
+target_sources(cncfnn_core PRIVATE fopdt_identification.cpp)

@@ -206,6 +206,7 @@ int run(const DaemonConfig& cfg, const DaemonOptions& opt, spdlog::logger& log) 
     ModelSnapshot like;
     like.params = m.params;
     like.learner = m.learner;
+    like.covariance = m.covariance.at(0);
     mailbox = std::make_unique<ModelMailbox>(like);
   }
   LcmPublisher lcm(cfg.telemetry.lcm_url,
@@ -296,7 +297,7 @@ int run(const DaemonConfig& cfg, const DaemonOptions& opt, spdlog::logger& log) 
       if (const ModelSnapshot* s = mailbox->try_read()) {
         lcm.publish(to_lcm_model(s->params, s->learner, s->t_ns, controller_name));
         if (now >= next_save_ns) {
-          core::FnnModel m{persist->shape, s->params, persist->we_initial, s->learner, {}};
+          core::FnnModel m{persist->shape, s->params, persist->we_initial, s->learner, {s->covariance}};
           try {
             config::save_model_atomic(persist->file, m);
             log.info("model saved to {}", persist->file.string());

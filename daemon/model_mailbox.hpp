@@ -13,13 +13,12 @@
 
 namespace cncfnn::daemon {
 
-/// The RLS covariance is not part of it: RecursiveLeastSquares::covariance()
-/// builds the full matrix (allocates). Periodic saves therefore carry no
-/// covariance (a load starts SN from Q_0); the save at shutdown, after the
-/// real-time thread has ended, carries it.
+/// The covariance is filled with RecursiveLeastSquares::copy_covariance into
+/// the presized matrix (covariance() would allocate).
 struct ModelSnapshot {
   core::FnnParams params;
   core::LearnerState learner;
+  Eigen::MatrixXd covariance;
   std::int64_t t_ns = 0;
 };
 
