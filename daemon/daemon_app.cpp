@@ -46,12 +46,17 @@ std::shared_ptr<spdlog::logger> make_logger(const std::string& level) {
 
 hal::BackendConfig backend_config(const DaemonConfig& c) {
   hal::BackendConfig b;
-  if (c.hal.force_source != ForceBackend::kEmulated || c.hal.cnc != CncBackend::kSimFanuc) {
-    throw std::runtime_error("hal: the socketcan backends are not part of this build yet "
-                             "(hal.force_source: emulated and hal.cnc: sim_fanuc are)");
+  if (c.hal.force_source == ForceBackend::kSocketCan) {
+    b.force = hal::SocketCanForceConfig{c.hal.can};
+  } else {
+    b.force = c.simulation.injection;
   }
-  b.force = c.simulation.injection;
-  b.cnc = hal::SimFanucConfig{};
+  if (c.hal.cnc == CncBackend::kSocketCan) {
+    b.cnc = hal::SocketCanCncConfig{c.hal.can};
+  } else {
+    b.cnc = hal::SimFanucConfig{};
+  }
+  if (c.hal.force_source == ForceBackend::kSocketCan && c.hal.cnc == CncBackend::kSocketCan) return b;
   const sim::Scenario scenario =
       c.simulation.scenario == "default" ? sim::default_scenario() : sim::load_scenario(c.simulation.scenario);
   b.machine.machine = scenario.machine;

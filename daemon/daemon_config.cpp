@@ -14,6 +14,20 @@ using config::Range;
 
 constexpr double kBig = 1e9;
 
+// Reports a "prefix.key = value: rule" problem from a struct's own validator
+// at the key's position in the file (the reader adds "path.key = value: ").
+void fail_at_key(ConfigNode& n, const std::string& problem, const std::string& prefix) {
+  std::string rest = problem;
+  if (!prefix.empty() && rest.rfind(prefix, 0) == 0) rest = rest.substr(prefix.size());
+  const auto eq = rest.find(" = ");
+  const auto colon = rest.find(": ", eq == std::string::npos ? 0 : eq);
+  if (eq == std::string::npos || colon == std::string::npos) {
+    n.fail("", problem);
+    return;
+  }
+  n.fail(rest.substr(0, eq), rest.substr(colon + 2));
+}
+
 void read_loop(ConfigNode n, LoopConfig& c) { c.period_us = n.get<std::int64_t>("period_us", 100, 100'000); }
 
 void read_rt(ConfigNode n, RtSettings& c) {
@@ -30,6 +44,25 @@ void read_hal(ConfigNode n, HalConfig& c) {
   c.force_source = n.get_enum<ForceBackend>(
       "force_source", {{"emulated", ForceBackend::kEmulated}, {"socketcan", ForceBackend::kSocketCan}});
   c.cnc = n.get_enum<CncBackend>("cnc", {{"sim_fanuc", CncBackend::kSimFanuc}, {"socketcan", CncBackend::kSocketCan}});
+  // Rejected values fall back to the defaults, so the cross checks below
+  // (distinct IDs and nodes, timeouts) only report real problems.
+  ConfigNode can = n.child("can");
+  hal::SocketCanConfig& k = c.can;
+  k.interface = can.get<std::string>("interface");
+  k.force_id = can.get<std::uint32_t>("force_id", Range::closed(0, 0x7FF), k.force_id);
+  k.override_id = can.get<std::uint32_t>("override_id", Range::closed(0, 0x7FF), k.override_id);
+  k.status_id = can.get<std::uint32_t>("status_id", Range::closed(0, 0x7FF), k.status_id);
+  k.heartbeat_base_id = can.get<std::uint32_t>("heartbeat_base_id", Range::closed(0, 0x7FF), k.heartbeat_base_id);
+  k.daemon_node = can.get<std::uint32_t>("daemon_node", Range::closed(0, 127), k.daemon_node);
+  k.dynamometer_node = can.get<std::uint32_t>("dynamometer_node", Range::closed(0, 127), k.dynamometer_node);
+  k.gateway_node = can.get<std::uint32_t>("gateway_node", Range::closed(0, 127), k.gateway_node);
+  k.force_timeout_us = can.get<std::int64_t>("force_timeout_us", Range::closed(1, 10'000'000), k.force_timeout_us);
+  k.status_timeout_us = can.get<std::int64_t>("status_timeout_us", Range::closed(1, 10'000'000), k.status_timeout_us);
+  k.heartbeat_timeout_us = can.get<std::int64_t>("heartbeat_timeout_us", Range::closed(0, 10'000'000), k.heartbeat_timeout_us);
+  k.heartbeat_period_us = can.get<std::int64_t>("heartbeat_period_us", Range::closed(1, 10'000'000), k.heartbeat_period_us);
+  k.max_counter_delta = can.get<std::uint32_t>("max_counter_delta", Range::closed(1, 15), k.max_counter_delta);
+  k.max_frames_per_read = can.get<std::uint32_t>("max_frames_per_read", Range::closed(1, 100'000), k.max_frames_per_read);
+  for (const auto& problem : hal::validate(k, "hal.can")) fail_at_key(can, problem, "hal.can.");
 }
 
 void read_simulation(ConfigNode n, SimulationConfig& c, const std::string& config_file) {
@@ -83,7 +116,7 @@ void read_learning(ConfigNode n, core::CombinedLearningConfig& c) {
   c.initial_covariance = n.get<double>("initial_covariance", positive);
   c.min_sigma = n.get<double>("min_sigma", positive);
   c.consequent_limit = n.get<double>("consequent_limit", positive);
-  for (const auto& p : c.problems()) n.fail("", p);
+  for (const auto& p : c.problems()) fail_at_key(n, p, "");
 }
 
 void read_fnn(ConfigNode n, core::FnnFeedControllerConfig& c) {

@@ -13,6 +13,8 @@
 
 namespace cncfnn::daemon {
 
+/// The covariance is filled with RecursiveLeastSquares::copy_covariance into
+/// the presized matrix (covariance() would allocate).
 struct ModelSnapshot {
   core::FnnParams params;
   core::LearnerState learner;
