@@ -33,6 +33,16 @@ struct LoopResult {
   double final_override_pct;
 };
 
+/// The scaling that suits LaggedPlant (its force responds to every 8 ms step
+/// undamped; the milling loop's defaults are tuned on the simulator instead).
+FnnFeedControllerConfig lagged_plant_config() {
+  FnnFeedControllerConfig c;
+  c.error_range_n = 300.0;
+  c.error_rate_range_n_per_s = 20000.0;
+  c.output_gain_pct = 0.5;
+  return c;
+}
+
 LoopResult run_loop(FnnFeedController& ctl, double sign) {
   LaggedPlant plant;
   double ov = 100.0, peak = 0.0;
@@ -59,7 +69,7 @@ TEST(FnnFeedController, ForceAboveTheReferenceLowersTheOverride) {
 
 TEST(FnnFeedController, ClosedLoopHoldsTheReferenceThroughADepthStep) {
   for (bool learning : {false, true}) {
-    FnnFeedControllerConfig c;
+    FnnFeedControllerConfig c = lagged_plant_config();
     c.learning = learning;
     FnnFeedController ctl(c);
     const LoopResult r = run_loop(ctl, +1.0);
@@ -70,7 +80,7 @@ TEST(FnnFeedController, ClosedLoopHoldsTheReferenceThroughADepthStep) {
 }
 
 TEST(FnnFeedController, PapersEquation56SignWithTable1IsPositiveFeedback) {
-  FnnFeedControllerConfig c;
+  FnnFeedControllerConfig c = lagged_plant_config();
   c.learning = false;
   FnnFeedController ctl(c);
   const LoopResult r = run_loop(ctl, -1.0);
@@ -98,13 +108,13 @@ double worst_settled_error_over_long_run(const FnnFeedControllerConfig& c) {
 }
 
 TEST(FnnFeedController, OnlineLearningStaysStableOverALongRunOfDepthSteps) {
-  FnnFeedControllerConfig c;
+  FnnFeedControllerConfig c = lagged_plant_config();
   EXPECT_LT(worst_settled_error_over_long_run(c), 0.05 * 750.0);
 }
 
 TEST(FnnFeedController, WithoutTrustRegionsTheRuleTableWindsUpOverALongRun) {
   // The failure the trust regions exist for (docs/zhou-fnn.md).
-  FnnFeedControllerConfig c;
+  FnnFeedControllerConfig c = lagged_plant_config();
   c.learning_config.consequent_trust_region = 1e9;
   c.learning_config.centre_trust_region = 1e9;
   c.learning_config.width_ratio_min = 0.0;
@@ -168,7 +178,7 @@ TEST(FnnFeedController, RestoreCheckpointReturnsToTheLastGoodModel) {
 }
 
 TEST(FnnFeedController, WarmStartLoadsALearnedModel) {
-  FnnFeedController a(FnnFeedControllerConfig{});
+  FnnFeedController a(lagged_plant_config());
   LaggedPlant plant;
   double ov = 100;
   for (int k = 0; k < 500; ++k) {
