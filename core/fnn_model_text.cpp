@@ -240,7 +240,7 @@ FnnModel model_from_text(std::string_view text, std::string_view source) {
   } catch (const std::invalid_argument& e) {
     p.fail(e.what());
   }
-  const int n = m.shape.inputs, t = m.shape.terms, k_out = m.shape.outputs, s = m.shape.rules();
+  const int n = m.shape.inputs, k_out = m.shape.outputs, s = m.shape.rules();
   m.params = FnnParams(m.shape);
   m.we_initial = Eigen::MatrixXd::Zero(k_out, s);
   p.expect_line("wa");
@@ -261,7 +261,6 @@ FnnModel model_from_text(std::string_view text, std::string_view source) {
       p.read_row(m.params.w23.row(r), 2);
     }
   }
-  (void)t;
   p.expect_line("wf");
   p.read_row(m.params.wf, 1);
   for (int k = 0; k < k_out; ++k) {
