@@ -25,6 +25,9 @@ add_custom_target(cncfnn_lcmtypes_gen DEPENDS ${lcm_headers})
 add_library(cncfnn_lcmtypes INTERFACE)
 target_include_directories(cncfnn_lcmtypes INTERFACE ${lcm_gen_dir})
 target_link_libraries(cncfnn_lcmtypes INTERFACE PkgConfig::LCM)
+# lcm-gen 1.3.1's C++ coders type-pun doubles through integer pointers; with
+# strict aliasing GCC -O3 may drop those writes (decoded doubles came out 0).
+target_compile_options(cncfnn_lcmtypes INTERFACE -fno-strict-aliasing)
 add_dependencies(cncfnn_lcmtypes cncfnn_lcmtypes_gen)
 
 # Real-time building blocks (no LCM, no logging).

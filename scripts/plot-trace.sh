@@ -4,6 +4,8 @@
 #   PREFIX-feed.png     feed rate and override (commanded, applied) vs time
 #   PREFIX-learning.png E vs time (log scale) with the learning phase
 # Usage: scripts/plot-trace.sh TRACE.csv [PREFIX]   (PREFIX defaults to TRACE without .csv)
+# A daemon recording (lcm-logger) is plotted the same way after
+#   build/tools/cncfnn-lcm2csv RUN.lcmlog RUN.csv
 set -euo pipefail
 if [[ $# -lt 1 || $# -gt 2 ]]; then
   echo "usage: $0 TRACE.csv [PREFIX]" >&2
@@ -24,6 +26,9 @@ awk -F, 'NR > 1 { p = ($13 == "ebp") ? 1 : ($13 == "sn") ? 2 : ($13 == "converge
                   e = ($14 > 0) ? $14 : 1e-12;
                   print $1, $3, $8, $9, $10, $11, $12, p, e, sqrt($5 * $5 + $6 * $6) }' "$csv" > "$tmp"
 title=$(basename "$prefix")
+# A trace converted from a daemon LCM log (tools/cncfnn-lcm2csv) has no cut depth.
+depth_series=", \"$tmp\" using 1:2 axes x1y2 with lines lw 1 lc rgb \"#2ca02c\" title \"axial depth\""
+if ! awk -F, 'NR > 1 && $3 != "nan" { found = 1; exit } END { exit !found }' "$csv"; then depth_series=""; fi
 
 gnuplot <<GP
 set datafile separator " "
@@ -40,8 +45,7 @@ set y2tics
 set ytics nomirror
 plot "$tmp" using 1:10 with lines lc rgb "#c0c0c0" title "measured resultant Fxy", \
      "$tmp" using 1:3 with lines lw 2 lc rgb "#1f77b4" title "controlled force", \
-     "$tmp" using 1:4 with lines dt 2 lw 2 lc rgb "#d62728" title "reference", \
-     "$tmp" using 1:2 axes x1y2 with lines lw 1 lc rgb "#2ca02c" title "axial depth"
+     "$tmp" using 1:4 with lines dt 2 lw 2 lc rgb "#d62728" title "reference"${depth_series}
 
 set output "${prefix}-feed.png"
 set title "${title}: feed rate"

@@ -22,3 +22,8 @@ if(TARGET CLI11::CLI11)
   target_link_libraries(cncfnn-canpeer PRIVATE CLI11::CLI11)
 endif()
 cncfnn_set_warnings(cncfnn-canpeer)
+
+# LCM log of the daemon -> cncfnn-sim trace CSV (for scripts/plot-trace.sh).
+add_executable(cncfnn-lcm2csv cncfnn_lcm2csv.cpp)
+target_link_libraries(cncfnn-lcm2csv PRIVATE cncfnn_lcmtypes)
+cncfnn_set_warnings(cncfnn-lcm2csv)
