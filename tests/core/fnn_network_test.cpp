@@ -202,10 +202,21 @@ double numeric_derivative(FnnNetwork& net, const Eigen::VectorXd& x, int k, doub
 }
 
 /// Checks every analytic dJ/dw against central differences for J = c' o.
-void check_gradients(TNorm tn, int n, int m, unsigned seed) {
+/// With FNN5 terms (Lee-Teng) the small-Gaussian weights w23 are checked too.
+void check_gradients(TNorm tn, int n, int m, unsigned seed,
+                     MembershipKind kind = MembershipKind::kGaussian) {
   std::mt19937 rng(seed);
   FnnShape s = shape_of(n, n == 3 ? 5 : 7, m, tn);
-  FnnNetwork net(s, random_params(s, rng));
+  s.membership = kind;
+  FnnParams params = random_params(s, rng);
+  if (kind == MembershipKind::kFnn5) {
+    ASSERT_EQ(params.w23.rows(), n * s.terms);
+    std::uniform_real_distribution<double> jitter(-0.15, 0.15);
+    for (Eigen::Index r = 0; r < params.w23.rows(); ++r) {
+      for (Eigen::Index k = 0; k < params.w23.cols(); ++k) params.w23(r, k) += jitter(rng);
+    }
+  }
+  FnnNetwork net(s, params);
   std::uniform_real_distribution<double> ux(-4.5, 4.5);
   Eigen::VectorXd c = Eigen::VectorXd::Random(m);
   int checked = 0;
@@ -231,6 +242,11 @@ void check_gradients(TNorm tn, int n, int m, unsigned seed) {
       for (int j = 0; j < s.terms; ++j) {
         expect(g.centre(i, j), cost(p.centre(i, j), h), "centre");
         expect(g.sigma(i, j), cost(p.sigma(i, j), h), "sigma");
+        if (kind == MembershipKind::kFnn5) {
+          for (int k = 0; k < kFnn5Components; ++k) {
+            expect(g.w23(i * s.terms + j, k), cost(p.w23(i * s.terms + j, k), h), "w23");
+          }
+        }
       }
     }
     for (int k = 0; k < m; ++k) {
@@ -239,7 +255,7 @@ void check_gradients(TNorm tn, int n, int m, unsigned seed) {
     }
     net.forward(x);
   }
-  EXPECT_GT(checked, 100);
+  EXPECT_GT(checked, kind == MembershipKind::kFnn5 ? 500 : 100);
 }
 
 TEST(FnnNetworkGradient, MinTNormMatchesFiniteDifferencesSingleOutput) { check_gradients(TNorm::kMin, 2, 1, 1); }
@@ -319,67 +335,12 @@ TEST(FnnNetwork, RejectsParametersOfTheWrongSize) {
 }  // namespace cncfnn::core
 
 namespace cncfnn::core {
-namespace {
-
-/// FNN5 terms (Lee-Teng) inside the Zhou network: every analytic gradient,
-/// including the small-Gaussian weights w23, against central differences.
-void check_fnn5_gradients(TNorm tn, int n, int m, unsigned seed) {
-  std::mt19937 rng(seed);
-  FnnShape s = shape_of(n, n == 3 ? 5 : 7, m, tn);
-  s.membership = MembershipKind::kFnn5;
-  FnnParams params = random_params(s, rng);
-  ASSERT_EQ(params.w23.rows(), n * s.terms);
-  std::uniform_real_distribution<double> jitter(-0.15, 0.15);
-  for (Eigen::Index r = 0; r < params.w23.rows(); ++r) {
-    for (Eigen::Index k = 0; k < params.w23.cols(); ++k) params.w23(r, k) += jitter(rng);
-  }
-  FnnNetwork net(s, params);
-  std::uniform_real_distribution<double> ux(-4.5, 4.5);
-  Eigen::VectorXd c = Eigen::VectorXd::Random(m);
-  int checked = 0;
-  for (int trial = 0; trial < 6; ++trial) {
-    Eigen::VectorXd x(n);
-    for (int i = 0; i < n; ++i) x(i) = ux(rng);
-    net.forward(x);
-    FnnParams g(s);
-    net.backward(c, g);
-    auto cost = [&](double& param, double h) {
-      double sum = 0;
-      for (int k = 0; k < m; ++k) sum += c(k) * numeric_derivative(net, x, k, param, h);
-      return sum;
-    };
-    FnnParams& p = net.mutable_params();
-    const double h = 1e-6;
-    auto expect = [&](double analytic, double numeric, const char* what) {
-      EXPECT_NEAR(analytic, numeric, 1e-6 * (1.0 + std::abs(numeric))) << what << " trial " << trial;
-      ++checked;
-    };
-    for (int i = 0; i < n; ++i) {
-      expect(g.wa(i), cost(p.wa(i), h), "wa");
-      for (int j = 0; j < s.terms; ++j) {
-        expect(g.centre(i, j), cost(p.centre(i, j), h), "centre");
-        expect(g.sigma(i, j), cost(p.sigma(i, j), h), "sigma");
-        for (int k = 0; k < kFnn5Components; ++k) {
-          expect(g.w23(i * s.terms + j, k), cost(p.w23(i * s.terms + j, k), h), "w23");
-        }
-      }
-    }
-    for (int k = 0; k < m; ++k) {
-      expect(g.wf(k), cost(p.wf(k), h), "wf");
-      for (int l = 0; l < s.rules(); ++l) expect(g.we(k, l), cost(p.we(k, l), h), "we");
-    }
-    net.forward(x);
-  }
-  EXPECT_GT(checked, 500);
-}
-
-}  // namespace
 
 TEST(FnnNetworkGradient, Fnn5TermsMinTNormMatchFiniteDifferences) {
-  check_fnn5_gradients(TNorm::kMin, 2, 1, 21);
+  check_gradients(TNorm::kMin, 2, 1, 21, MembershipKind::kFnn5);
 }
 TEST(FnnNetworkGradient, Fnn5TermsProductTNormThreeInputsTwoOutputsMatchFiniteDifferences) {
-  check_fnn5_gradients(TNorm::kProduct, 3, 2, 22);
+  check_gradients(TNorm::kProduct, 3, 2, 22, MembershipKind::kFnn5);
 }
 
 // Untrained FNN5 parameters reproduce the Gaussian network (the w23 rows are
