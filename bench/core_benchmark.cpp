@@ -56,7 +56,9 @@ void BM_Forward(benchmark::State& state) {
 }
 BENCHMARK(BM_Forward)->Arg(2)->Arg(3);
 
-void BM_EbpStep(benchmark::State& state) {
+/// Forward on the next input, then `update` (which learning steps to take).
+template <typename Update>
+void run_learning_steps(benchmark::State& state, Update update) {
   FnnNetwork net = make_network(static_cast<int>(state.range(0)));
   CombinedLearner learner(net, CombinedLearningConfig{});
   InputStream in(static_cast<int>(state.range(0)));
@@ -64,36 +66,30 @@ void BM_EbpStep(benchmark::State& state) {
   for (auto _ : state) {
     const auto& x = in.next();
     e(0) = std::sin(x(0)) - net.forward(x)(0);
-    benchmark::DoNotOptimize(learner.ebp_step(net, e).bound);
+    benchmark::DoNotOptimize(update(learner, net, e));
   }
+}
+
+void BM_EbpStep(benchmark::State& state) {
+  run_learning_steps(state, [](CombinedLearner& l, FnnNetwork& n, const Eigen::VectorXd& e) {
+    return l.ebp_step(n, e).bound;
+  });
 }
 BENCHMARK(BM_EbpStep)->Arg(2)->Arg(3);
 
 void BM_RlsStep(benchmark::State& state) {
-  FnnNetwork net = make_network(static_cast<int>(state.range(0)));
-  CombinedLearner learner(net, CombinedLearningConfig{});
-  InputStream in(static_cast<int>(state.range(0)));
-  Eigen::VectorXd e(1);
-  for (auto _ : state) {
-    const auto& x = in.next();
-    e(0) = std::sin(x(0)) - net.forward(x)(0);
-    benchmark::DoNotOptimize(learner.sn_step(net, e).updated);
-  }
+  run_learning_steps(state, [](CombinedLearner& l, FnnNetwork& n, const Eigen::VectorXd& e) {
+    return l.sn_step(n, e).updated;
+  });
 }
 BENCHMARK(BM_RlsStep)->Arg(2)->Arg(3);
 
 /// Worst case of one CL step: forward, then both an EBP and an RLS update.
 void BM_FullClStep(benchmark::State& state) {
-  FnnNetwork net = make_network(static_cast<int>(state.range(0)));
-  CombinedLearner learner(net, CombinedLearningConfig{});
-  InputStream in(static_cast<int>(state.range(0)));
-  Eigen::VectorXd e(1);
-  for (auto _ : state) {
-    const auto& x = in.next();
-    e(0) = std::sin(x(0)) - net.forward(x)(0);
-    learner.ebp_step(net, e);
-    benchmark::DoNotOptimize(learner.sn_step(net, e).updated);
-  }
+  run_learning_steps(state, [](CombinedLearner& l, FnnNetwork& n, const Eigen::VectorXd& e) {
+    l.ebp_step(n, e);
+    return l.sn_step(n, e).updated;
+  });
 }
 BENCHMARK(BM_FullClStep)->Arg(2)->Arg(3);
 
