@@ -15,6 +15,7 @@ add_library(cncfnn_sim STATIC
   material.cpp
   milling_force_model.cpp
   pcl818hg.cpp
+  reaction_bound_controller.cpp
   scenario.cpp
   scenario_schema.cpp
   second_order_filter.cpp

@@ -166,4 +166,39 @@ std::string comparison_markdown(const std::vector<RunSummary>& runs) {
   return out;
 }
 
+std::string overshoot_markdown(const std::vector<RunSummary>& runs, const RunSummary& floor) {
+  std::string out = "| depth change [mm] | at x [mm] |";
+  for (const RunSummary& r : runs) {
+    out += " ";
+    out += r.controller;
+    out += " [%] |";
+  }
+  out += " floor [%] |\n|---|---:|";
+  for (std::size_t i = 0; i <= runs.size(); ++i) out += "---:|";
+  out += "\n";
+  char buf[64];
+  for (std::size_t e = 0; e < floor.events.size(); ++e) {
+    const DepthEvent& f = floor.events[e];
+    if (!(f.depth_after_mm > f.depth_before_mm)) continue;  // overshoot is scored on step-ups
+    std::snprintf(buf, sizeof buf, "| %.2f -> %.2f | %.1f |", f.depth_before_mm, f.depth_after_mm, f.x_mm);
+    out += buf;
+    for (const RunSummary& r : runs) {
+      if (e < r.events.size()) {
+        std::snprintf(buf, sizeof buf, " %.1f |", r.events[e].overshoot_pct);
+      } else {
+        std::snprintf(buf, sizeof buf, " n/a |");
+      }
+      out += buf;
+    }
+    // At entry from air the device is not armed (nothing was settled): no floor.
+    if (f.depth_before_mm > 0.0) {
+      std::snprintf(buf, sizeof buf, " %.1f |\n", f.overshoot_pct);
+    } else {
+      std::snprintf(buf, sizeof buf, " n/a |\n");
+    }
+    out += buf;
+  }
+  return out;
+}
+
 }  // namespace cncfnn::sim

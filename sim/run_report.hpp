@@ -21,5 +21,9 @@ namespace cncfnn::sim {
 /// Side-by-side table of several runs of one scenario (one column each).
 [[nodiscard]] std::string comparison_table(const std::vector<RunSummary>& runs);
 [[nodiscard]] std::string comparison_markdown(const std::vector<RunSummary>& runs);
+/// Overshoot per depth change (rows) for each run (columns), beside the floor
+/// of the loop measured by the react-at-once device (sim/reaction_bound_controller.hpp).
+/// As a Markdown table; `floor` must have run on the same scenario.
+[[nodiscard]] std::string overshoot_markdown(const std::vector<RunSummary>& runs, const RunSummary& floor);
 
 }  // namespace cncfnn::sim

@@ -17,6 +17,7 @@
 #include "config/model_store.hpp"
 #include "core/fnn_feed_controller.hpp"
 #include "sim/closed_loop_runner.hpp"
+#include "sim/reaction_bound_controller.hpp"
 #include "sim/run_report.hpp"
 #include "sim/scenario.hpp"
 
@@ -158,8 +159,12 @@ int main(int argc, char** argv) {
         auto controller = sim::make_controller(s, k);
         runs.push_back(run_one(s, *controller, out_dir, !no_trace));
       }
-      std::cout << sim::comparison_table(runs);
-      if (!markdown.empty()) write_file(markdown, sim::comparison_markdown(runs));
+      sim::ReactionBoundController floor(sim::reaction_bound_config(s));
+      const sim::RunSummary floor_run = run_one(s, floor, out_dir, false);
+      const std::string overshoot = sim::overshoot_markdown(runs, floor_run);
+      std::cout << sim::comparison_table(runs) << "\novershoot per step-up beside the loop's floor"
+                << " (react at once: docs/reproduction.md)\n" << overshoot;
+      if (!markdown.empty()) write_file(markdown, sim::comparison_markdown(runs) + "\n" + overshoot);
       return 0;
     }
   } catch (const config::ConfigError& e) {
