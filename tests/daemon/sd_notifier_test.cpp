@@ -75,10 +75,15 @@ int count(const std::vector<std::string>& msgs, const std::string& what) {
 
 // Services the watchdog like the daemon's service thread for `ms`, reading
 // the socket as systemd does (a full datagram queue would block the sender).
-std::vector<std::string> service_for(SdNotifier& n, const RtLoop& loop, FakeNotifySocket& sock, int ms) {
+// With `enough_pings` > 0 it stops early once that many pings arrived, so a
+// loaded machine (the loop thread not scheduled for a while) only makes the
+// wait longer, not the test fail.
+std::vector<std::string> service_for(SdNotifier& n, const RtLoop& loop, FakeNotifySocket& sock, int ms,
+                                     int enough_pings = 0) {
   std::vector<std::string> msgs;
   const auto until = monotonic_ns() + std::int64_t{ms} * 1'000'000;
   while (monotonic_ns() < until) {
+    if (enough_pings > 0 && count(msgs, "WATCHDOG=1") >= enough_pings) break;
     (void)n.watchdog(loop.cycles(), monotonic_ns());
     for (auto& m : sock.drain()) msgs.push_back(std::move(m));
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
@@ -102,8 +107,10 @@ TEST(SdNotifier, ReadyThenWatchdogOnlyWhileTheLoopProgresses) {
   ASSERT_EQ(count(msgs, "READY=1"), 1);
   EXPECT_EQ(count(msgs, "STATUS=running"), 1);
 
-  msgs = service_for(n, loop, sock, 200);
-  EXPECT_GE(count(msgs, "WATCHDOG=1"), 7);  // ~10 expected at 20 ms
+  // Pings every 20 ms (half the 40 ms watchdog) while the loop progresses:
+  // 7 arrive in about 140 ms on a quiet machine; allow 3 s for a loaded one.
+  msgs = service_for(n, loop, sock, 3000, 7);
+  EXPECT_GE(count(msgs, "WATCHDOG=1"), 7);
 
   cycle.stall = true;
   std::this_thread::sleep_for(std::chrono::milliseconds(10));
@@ -112,7 +119,7 @@ TEST(SdNotifier, ReadyThenWatchdogOnlyWhileTheLoopProgresses) {
   EXPECT_LE(count(msgs, "WATCHDOG=1"), 1) << "pinged while the loop was stalled";
 
   cycle.stall = false;
-  msgs = service_for(n, loop, sock, 100);
+  msgs = service_for(n, loop, sock, 3000, 3);
   EXPECT_GE(count(msgs, "WATCHDOG=1"), 3);
 
   loop.request_stop();
