@@ -118,9 +118,14 @@ FeedControlOutput FnnFeedController::step(const FeedControlInput& in) noexcept {
   have_last_force_ = true;
   x_(0) = e;
   x_(1) = ec;
+  // Did the CNC carry out the last step's command? (No when the supervisor
+  // clamped or slew-limited it, or the CNC is on feed hold.)
+  const bool follows = have_command_ && std::abs(command_pct_ - in.applied_override_pct) <= config_.windup_tolerance_pct;
+  if (history_count_ > 0) carried_out_[static_cast<std::size_t>(history_head_)] = follows;
   // Remember this input for delayed credit assignment.
   history_head_ = (history_head_ + 1) % (kMaxLearningDelay + 1);
   history_[static_cast<std::size_t>(history_head_)] = x_;
+  carried_out_[static_cast<std::size_t>(history_head_)] = true;  // not known before the next step
   history_count_ = std::min(history_count_ + 1, kMaxLearningDelay + 1);
 
   const double r = e + config_.reference_time_constant_s * ec;
@@ -128,8 +133,13 @@ FeedControlOutput FnnFeedController::step(const FeedControlInput& in) noexcept {
   out.cost = 0.5 * learn_signal * learn_signal;
   out.phase = LearningPhase::kFrozen;
   const int delay = config_.learning_delay_steps;
-  if (config_.learning && in.learning_allowed && history_count_ > delay) {
-    const int idx = (history_head_ - delay + kMaxLearningDelay + 1) % (kMaxLearningDelay + 1);
+  const int idx = (history_head_ - delay + kMaxLearningDelay + 1) % (kMaxLearningDelay + 1);
+  // Credit only a step whose command the machine carried out: while the
+  // override sits at a limit the force says nothing about what the rule
+  // should have asked for (at entry, the engagement still growing at 250 %
+  // would teach "faster" to every rule that fired).
+  const bool creditable = history_count_ > delay && carried_out_[static_cast<std::size_t>(idx)];
+  if (config_.learning && in.learning_allowed && creditable) {
     network_.forward(history_[static_cast<std::size_t>(idx)]);
     out_err_(0) = learn_signal;
     const LearnResult lr = learner_.learn(network_, out_err_);
@@ -140,7 +150,6 @@ FeedControlOutput FnnFeedController::step(const FeedControlInput& in) noexcept {
   }
   const double delta = network_.forward(x_)(0);
   if ((network_.forward_flags() & kForwardFlagBadInput) != 0) out.flags |= kControllerFlagBadInput;
-  const bool follows = have_command_ && std::abs(command_pct_ - in.applied_override_pct) <= config_.windup_tolerance_pct;
   const double base = follows ? command_pct_ : in.applied_override_pct;
   command_pct_ = std::clamp(base + delta, 0.0, config_.override_max_pct);
   have_command_ = true;

@@ -21,7 +21,9 @@
 //              otherwise winds the rule table up into a limit cycle;
 //            * the correction is credited to the input of learning_delay_steps
 //              ago, the step whose action the force now shows (credit
-//              assignment as in Procyk-Mamdani's self-organising controller).
+//              assignment as in Procyk-Mamdani's self-organising controller),
+//              and only if the CNC carried that step's command out (not
+//              clamped, slew-limited or held by the supervisor).
 //            The gains wa, wf are not learned online by default (weights 0):
 //            in this loop their gradient only ever asks for more loop gain.
 //            The other parameters stay in trust regions around Table 1
@@ -105,6 +107,7 @@ class FnnFeedController final : public FeedController {
   FnnParams good_params_;
   Eigen::Vector2d x_{0.0, 0.0};
   std::array<Eigen::Vector2d, kMaxLearningDelay + 1> history_{};  // past inputs, ring buffer
+  std::array<bool, kMaxLearningDelay + 1> carried_out_{};        // was that step's command applied?
   int history_head_ = 0;
   int history_count_ = 0;
   Eigen::Matrix<double, 1, 1> out_err_{0.0};

@@ -162,6 +162,32 @@ TEST(FnnFeedController, LearningFrozenWhenNotAllowed) {
   EXPECT_EQ(ctl.network().params().we, before.we);
 }
 
+// At entry the override sits at the supervisor's ceiling while the force is
+// still low: those steps say nothing about what the rules should have asked.
+TEST(FnnFeedController, LearnsOnlyFromStepsTheCncCarriedOut) {
+  const auto run = [](bool clamped) {
+    FnnFeedController ctl(FnnFeedControllerConfig{});
+    ctl.reset(100.0);
+    double applied = 100.0;
+    for (int k = 0; k < 200; ++k) {
+      FeedControlInput in{500.0, 750.0, applied, 0.008, true};  // force low: asks for more feed
+      const double command = ctl.step(in).override_pct;
+      applied = clamped ? 100.0 : command;  // the supervisor holds 100 %, or the CNC follows
+    }
+    return ctl.network().params();
+  };
+  const FnnFeedControllerConfig defaults;
+  const FnnParams initial = defaults.default_model().params;
+  const FnnParams followed = run(false);
+  const FnnParams held = run(true);
+  const double moved = (followed.centre - initial.centre).cwiseAbs().maxCoeff() +
+                       (followed.sigma - initial.sigma).cwiseAbs().maxCoeff();
+  EXPECT_GT(moved, 1e-3) << "learns (EBP on centres and widths) when the CNC follows";
+  EXPECT_EQ(held.centre, initial.centre) << "no credit for commands the CNC did not carry out";
+  EXPECT_EQ(held.sigma, initial.sigma);
+  EXPECT_EQ(held.we, initial.we);
+}
+
 TEST(FnnFeedController, RestoreCheckpointReturnsToTheLastGoodModel) {
   FnnFeedController ctl(FnnFeedControllerConfig{});
   ctl.checkpoint();
