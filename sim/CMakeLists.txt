@@ -18,6 +18,7 @@ add_library(cncfnn_sim STATIC
   scenario.cpp
   scenario_schema.cpp
   second_order_filter.cpp
+  spindle_load_meter.cpp
 )
 target_include_directories(cncfnn_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cncfnn_sim PUBLIC cncfnn_core cncfnn_config)

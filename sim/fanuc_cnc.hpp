@@ -10,13 +10,29 @@
 //    so a write between scans takes effect at the next scan only;
 //  - feed drive: pure dead time, then a first-order lag, with the path
 //    acceleration limited;
-//  - path completion ends the cycle; the machining time is recorded.
+//  - path completion ends the cycle; the machining time is recorded;
+//  - spindle-speed override through PMC signal G030 (SOV0..SOV7), positive
+//    logic on the 0i/15 series: G030 = percent, 0..254 % in 1 % steps (255 is
+//    outside the range: read as 254 %, the top of the range). Latched at the
+//    same PMC scan as G012; the spindle drive follows S x override through a
+//    first-order speed loop with an acceleration limit. The spindle is
+//    already at speed when the cycle starts (M03 earlier in the program).
 // Stepped with a fixed dt given at construction; no allocation per step.
 
 #include <cstdint>
 #include <vector>
 
 namespace cncfnn::sim {
+
+/// Spindle drive. Defaults: a 5.5-11 kW vector-controlled spindle motor on a
+/// belt-driven spindle; its speed loop settles in about 1 s (tau 0.25 s) and,
+/// with the spindle's inertia, its current limit gives about 1500 rpm/s.
+struct FanucSpindleParams {
+  double programmed_rpm = 1200.0;           ///< S word; MachineModel sets it from MachineConfig::spindle_rpm
+  double drive_time_constant_s = 0.25;      ///< speed loop, first order
+  double accel_limit_rpm_per_s = 1500.0;    ///< torque (current) limit of the drive
+  int initial_override_pct = 100;
+};
 
 struct FanucCncParams {
   double programmed_feed_mm_per_min = 240.0;
@@ -27,6 +43,7 @@ struct FanucCncParams {
   double drive_time_constant_s = 0.100;
   double drive_accel_limit_mm_per_s2 = 2000.0;
   int initial_override_pct = 100;
+  FanucSpindleParams spindle;
 };
 
 class FanucCnc {
@@ -38,6 +55,13 @@ class FanucCnc {
   /// Override percent the ladder reads from a G012 byte.
   [[nodiscard]] static int percent_from_g012(std::uint8_t g012) noexcept;
 
+  /// G030 byte for a spindle override percent (clamped to 0..254; positive logic).
+  [[nodiscard]] static std::uint8_t g030_from_percent(int percent) noexcept;
+  /// Spindle override percent the ladder reads from a G030 byte.
+  [[nodiscard]] static int percent_from_g030(std::uint8_t g030) noexcept;
+
+  /// Set the PMC signal byte G030 (spindle override, held until the next write).
+  void write_g030(std::uint8_t g030) noexcept { g030_ = g030; }
   /// Set the PMC signal byte G012 (held until the next write).
   void write_g012(std::uint8_t g012) noexcept { g012_ = g012; }
   /// Request (true) or release feed hold.
@@ -48,6 +72,12 @@ class FanucCnc {
 
   [[nodiscard]] double t_s() const noexcept { return static_cast<double>(steps_) * dt_s_; }
   [[nodiscard]] int applied_override_pct() const noexcept { return applied_override_pct_; }
+  /// Spindle override the PMC latched at the last scan.
+  [[nodiscard]] int applied_spindle_override_pct() const noexcept { return applied_spindle_override_pct_; }
+  /// Spindle speed the drive commands now (S x override).
+  [[nodiscard]] double commanded_spindle_rpm() const noexcept;
+  /// Actual spindle speed.
+  [[nodiscard]] double spindle_rpm() const noexcept { return spindle_rpm_; }
   [[nodiscard]] bool feed_hold() const noexcept { return feed_hold_; }
   [[nodiscard]] bool cycle_running() const noexcept { return cycle_running_; }
   [[nodiscard]] double programmed_feed_mm_per_min() const noexcept { return params_.programmed_feed_mm_per_min; }
@@ -76,6 +106,11 @@ class FanucCnc {
   double lag_mm_per_s_ = 0.0;  // first-order lag state before the acceleration limit
   double lag_alpha_;
   double machining_time_s_ = -1.0;
+  std::uint8_t g030_;
+  int applied_spindle_override_pct_;
+  double spindle_lag_rpm_;  // first-order speed loop state before the acceleration limit
+  double spindle_rpm_;
+  double spindle_alpha_;
   std::vector<double> delay_line_;  // commanded feed, dead time; sized at construction
   std::size_t delay_index_ = 0;
 };

@@ -21,6 +21,15 @@ double checked_scan_dt(const MachineConfig& c) {
   return 1.0 / c.adc.scan_rate_hz;
 }
 
+FanucCncParams cnc_params(const MachineConfig& c) {
+  FanucCncParams p = c.cnc;
+  p.spindle.programmed_rpm = c.spindle_rpm;
+  return p;
+}
+
+// A stream apart from the amplifier noise, so adding the meter changed no force trace.
+constexpr std::uint64_t kLoadMeterSeedSalt = 0x5350494e444c4555ULL;
+
 double max_depth(const MachineConfig& c) {
   const double d = c.geometry.max_axial_depth_mm();
   return d > 0.0 ? d : 1.0;
@@ -35,11 +44,11 @@ MachineModel::MachineModel(const MachineConfig& config, std::uint64_t seed)
       amplifier_(config.amplifier, std::abs(config.dynamometer.sensitivity_x_pc_per_n),
                  std::abs(config.dynamometer.sensitivity_y_pc_per_n), std::abs(config.dynamometer.sensitivity_z_pc_per_n),
                  checked_scan_dt(config)),
-      cnc_(config.cnc, checked_scan_dt(config)),
+      cnc_(cnc_params(config), checked_scan_dt(config)),
+      load_meter_(config.load_meter, checked_scan_dt(config), seed ^ kLoadMeterSeedSalt),
       rng_(seed),
       range_(kPcl818hgRanges[static_cast<std::size_t>(config.adc.range_code)]),
-      scan_ns_(std::llround(1e9 / config.adc.scan_rate_hz)),
-      spindle_rad_per_scan_(2.0 * std::numbers::pi * config.spindle_rpm / 60.0 / config.adc.scan_rate_hz) {
+      scan_ns_(std::llround(1e9 / config.adc.scan_rate_hz)) {
   const auto max_scans = static_cast<std::size_t>(std::ceil(config.max_advance_s * config.adc.scan_rate_hz)) + 1;
   words_.assign(3 * max_scans, 0);
   truth_.x_mm = cnc_.position_mm();
@@ -47,14 +56,21 @@ MachineModel::MachineModel(const MachineConfig& config, std::uint64_t seed)
 
 void MachineModel::scan() noexcept {
   cnc_.step();
-  spindle_angle_rad_ = std::fmod(spindle_angle_rad_ + spindle_rad_per_scan_, 2.0 * std::numbers::pi);
+  // Same expressions as with a constant spindle speed: at 100 % spindle
+  // override rpm is exactly S and the trace is bit-identical to before.
+  const double rpm = cnc_.spindle_rpm();
+  const double spindle_rad_per_scan = 2.0 * std::numbers::pi * rpm / 60.0 / config_.adc.scan_rate_hz;
+  spindle_angle_rad_ = std::fmod(spindle_angle_rad_ + spindle_rad_per_scan, 2.0 * std::numbers::pi);
   const double x = cnc_.position_mm();
   const double feed_mm_per_s = cnc_.actual_feed_mm_per_min() / 60.0;
-  const double c = feed_mm_per_s / (config_.tool.teeth * config_.spindle_rpm / 60.0);
+  const double c = feed_mm_per_s / (config_.tool.teeth * rpm / 60.0);
   CuttingForce f = force_model_.force(spindle_angle_rad_, x, c, config_.geometry);
   f.fx_n *= faults_.force_scale;
   f.fy_n *= faults_.force_scale;
   f.fz_n *= faults_.force_scale;
+  f.torque_n_m *= faults_.force_scale;
+  const double power_w = f.torque_n_m * (2.0 * std::numbers::pi * rpm / 60.0);
+  load_meter_.step(power_w);
   const DynamometerCharge q = dynamometer_.step(f);
   const AmplifierOutput v = amplifier_.step(q, rng_);
 
@@ -84,6 +100,8 @@ void MachineModel::scan() noexcept {
   truth_.depth = config_.geometry.at(x);
   truth_.force = f;
   truth_.feed_per_tooth_mm = c;
+  truth_.spindle_rpm = rpm;
+  truth_.spindle_power_w = power_w;
   truth_.over_range = truth_.over_range || q.over_range;
 }
 

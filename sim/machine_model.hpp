@@ -6,8 +6,10 @@
 // inside its real-time loop as emulated hardware.
 //
 // Per physics step (one A/D scan, dt = 1 / scan_rate_hz):
-//   CNC step (PMC latch, drive) -> tool position and feed -> spindle angle ->
-//   feed per tooth c = feed / (teeth * rpm / 60) -> cutting force ->
+//   CNC step (PMC latch, feed and spindle drives) -> tool position, feed and
+//   spindle speed -> spindle angle -> feed per tooth c = feed / (teeth * rpm / 60)
+//   -> cutting force and spindle torque, power = torque * omega ->
+//   spindle load meter (lag, noise) ->
 //   dynamometer (resonance, charge) -> amplifier (volts, low-pass, noise,
 //   drift, clip) -> A/D words of channels x, y, z in that order.
 // The three channels of one scan are converted at the same instant (the
@@ -25,6 +27,7 @@
 #include "sim/milling_force_model.hpp"
 #include "sim/pcl818hg.hpp"
 #include "sim/rng.hpp"
+#include "sim/spindle_load_meter.hpp"
 
 namespace cncfnn::sim {
 
@@ -52,12 +55,13 @@ struct MachineConfig {
   MaterialCoefficients material;
   MillingMode milling_mode = MillingMode::kUp;
   int axial_disks = 40;
-  double spindle_rpm = 1200.0;
+  double spindle_rpm = 1200.0;  ///< programmed S (the CNC's spindle drive follows S x G030 override)
   CutGeometry geometry;
   DynamometerParams dynamometer;
   ChargeAmplifierParams amplifier;
   AdConverterParams adc;
-  FanucCncParams cnc;
+  FanucCncParams cnc;            ///< cnc.spindle.programmed_rpm is replaced by spindle_rpm
+  SpindleLoadMeterParams load_meter;
   double max_advance_s = 0.004;  ///< longest dt one advance() may be asked for (sizes the word buffer)
 };
 
@@ -69,6 +73,8 @@ struct MachineTruth {
   CutDepth depth;              ///< depth under the tool axis
   CuttingForce force;          ///< cutting force before the instruments
   double feed_per_tooth_mm = 0.0;
+  double spindle_rpm = 0.0;
+  double spindle_power_w = 0.0;  ///< cutting power torque * omega (force.torque_n_m is the torque)
   bool over_range = false;     ///< dynamometer range exceeded at some step of the last advance
 };
 
@@ -105,6 +111,8 @@ class MachineModel {
   [[nodiscard]] const FanucCnc& cnc() const noexcept { return cnc_; }
 
   [[nodiscard]] const MachineTruth& truth() const noexcept { return truth_; }
+  /// The spindle load meter's reading of the cutting power at the last scan.
+  [[nodiscard]] double measured_spindle_power_w() const noexcept { return load_meter_.reading_w(); }
   [[nodiscard]] std::int64_t t_ns() const noexcept { return t_ns_; }
   [[nodiscard]] std::int64_t scan_period_ns() const noexcept { return scan_ns_; }
   [[nodiscard]] const MachineConfig& config() const noexcept { return config_; }
@@ -117,13 +125,13 @@ class MachineModel {
   Dynamometer dynamometer_;
   ChargeAmplifier amplifier_;
   FanucCnc cnc_;
+  SpindleLoadMeter load_meter_;
   Rng rng_;
   AdRange range_;
   std::int64_t scan_ns_;
   std::int64_t t_ns_ = 0;
   std::int64_t next_scan_ns_ = 0;
   double spindle_angle_rad_ = 0.0;
-  double spindle_rad_per_scan_;
   std::vector<std::uint16_t> words_;
   std::size_t word_count_ = 0;
   std::uint64_t dropped_words_ = 0;

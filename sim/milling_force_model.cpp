@@ -74,6 +74,7 @@ CuttingForce MillingForceModel::evaluate(double spindle_angle_rad, double x_tool
       f.fx_n += -dft * c - dfr * d.sin_kappa * s - dfa * d.cos_kappa * s;
       f.fy_n += dft * s - dfr * d.sin_kappa * c - dfa * d.cos_kappa * c;
       f.fz_n += dfr * d.cos_kappa - dfa * d.sin_kappa;
+      f.torque_n_m += dft * d.radius_mm * 1e-3;
     }
   }
   return f;

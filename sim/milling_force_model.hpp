@@ -28,11 +28,15 @@
 
 namespace cncfnn::sim {
 
-/// Force of the cut on the workpiece in the machine frame (x feed direction).
+/// Force of the cut on the workpiece in the machine frame (x feed direction),
+/// and the torque the spindle supplies against it: sum of dFt R(z) over the
+/// cutting elements (the radial and axial components have no lever arm about
+/// the tool axis).
 struct CuttingForce {
   double fx_n = 0.0;
   double fy_n = 0.0;
   double fz_n = 0.0;
+  double torque_n_m = 0.0;
 };
 static_assert(std::is_trivially_copyable_v<CuttingForce>);
 
