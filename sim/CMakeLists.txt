@@ -19,6 +19,10 @@ add_library(cncfnn_sim STATIC
   scenario_schema.cpp
   second_order_filter.cpp
   spindle_load_meter.cpp
+  cut_static_response.cpp
+  coupled_scenario.cpp
+  coupled_controllers.cpp
+  coupled_runner.cpp
 )
 target_include_directories(cncfnn_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cncfnn_sim PUBLIC cncfnn_core cncfnn_config)

@@ -2,6 +2,7 @@
 //   cncfnn-sim run SCENARIO.yaml [SCENARIO2.yaml ...]   CSV trace + JSON summary per run
 //   cncfnn-sim compare SCENARIO.yaml                    all controllers, one table (+ Markdown)
 //   cncfnn-sim default-scenario                         the paper's set-up as a scenario file
+//   cncfnn-sim coupled SCENARIO.yaml                    force + spindle power, 2 x 2 (tools/cncfnn_sim_coupled.cpp)
 // Exit codes: 0 ok, 1 runtime failure, 2 bad scenario or command line.
 
 #include <unistd.h>
@@ -19,6 +20,7 @@
 #include "sim/closed_loop_runner.hpp"
 #include "sim/run_report.hpp"
 #include "sim/scenario.hpp"
+#include "tools/cncfnn_sim_coupled.hpp"
 
 namespace {
 
@@ -99,6 +101,8 @@ int main(int argc, char** argv) {
   compare->add_flag("--no-trace", no_trace, "skip the CSV traces");
 
   app.add_subcommand("default-scenario", "print the paper's set-up as a complete scenario file");
+  tools::CoupledCommand coupled_cmd;
+  CLI::App* coupled = tools::add_coupled_subcommand(app, coupled_cmd);
 
   try {
     app.parse(argc, argv);
@@ -112,6 +116,7 @@ int main(int argc, char** argv) {
       std::cout << sim::scenario_to_yaml(sim::default_scenario());
       return 0;
     }
+    if (coupled->parsed()) return tools::run_coupled_command(coupled_cmd, materials);
     std::filesystem::create_directories(out_dir);
     if (run->parsed()) {
       std::vector<sim::Scenario> scenarios;
