@@ -12,3 +12,5 @@ cncfnn_add_test(test_robot_tracking_experiment SOURCES robot_tracking_experiment
 add_test(NAME cncfnn_sim_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:cncfnn-sim>)
 set_tests_properties(cncfnn_sim_cli PROPERTIES LABELS unit)
 cncfnn_add_test(test_sim_spindle_override SOURCES spindle_override_test.cpp LIBS cncfnn_sim)
+cncfnn_add_test(test_sim_coupled_experiment SOURCES coupled_experiment_test.cpp ${PROJECT_SOURCE_DIR}/tests/support/allocation_counter.cpp LIBS cncfnn_sim)
+target_compile_definitions(test_sim_coupled_experiment PRIVATE CNCFNN_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
