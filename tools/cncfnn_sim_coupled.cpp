@@ -129,7 +129,7 @@ void write_plot(const std::filesystem::path& dir, const std::string& name, const
 CLI::App* add_coupled_subcommand(CLI::App& app, CoupledCommand& cmd) {
   CLI::App* c = app.add_subcommand(
       "coupled", "force and spindle power through feed and spindle override: two PI pairings vs the robust NFC");
-  c->add_option("scenario", cmd.scenario, "coupled scenario file (scenarios/coupled_*.yaml)")
+  c->add_option("scenario", cmd.scenario, "coupled scenario file (scenarios/coupled/*.yaml)")
       ->required()
       ->check(CLI::ExistingFile);
   c->add_option("--out-dir", cmd.out_dir, "directory for traces and the figure");

@@ -1,5 +1,5 @@
 // The coupled experiment: cutting force and spindle power through the feed and
-// spindle-speed overrides (issue 7, "In the CNC"), on scenarios/coupled_force_power.yaml.
+// spindle-speed overrides (issue 7, "In the CNC"), on scenarios/coupled/force_power.yaml.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -19,7 +19,7 @@
 namespace cncfnn::sim {
 namespace {
 
-const std::string kScenario = std::string(CNCFNN_SCENARIO_DIR) + "/coupled_force_power.yaml";
+const std::string kScenario = std::string(CNCFNN_SCENARIO_DIR) + "/coupled/force_power.yaml";
 
 // The last `seconds` of a run's trace: largest |F - F_ref| / F_ref and |P - P_ref| / P_ref in %.
 struct TailDeviation {
