@@ -100,8 +100,9 @@ core::RobustNfcConfig robust_config(core::RobustAdaptationLaw law, const RobustC
 }  // namespace
 
 RobustCoupledController::RobustCoupledController(core::RobustAdaptationLaw law, const CoupledScenario& scenario,
-                                                 const CutJacobian& j)
+                                                 const CutJacobian& j, bool adaptive)
     : law_(law),
+      adaptive_(adaptive),
       force_scale_n_(scenario.loop.reference_force_n),
       power_scale_w_(scenario.loop.reference_power_w),
       loop_(scenario.loop),
@@ -140,7 +141,7 @@ CoupledOutput RobustCoupledController::step(const CoupledInput& in) noexcept {
   x_ << in.force_n / force_scale_n_, in.power_w / power_scale_w_;
   reference_ << in.force_ref_n / force_scale_n_, in.force_ref_rate_n_per_s / force_scale_n_,
       in.power_ref_w / power_scale_w_, in.power_ref_rate_w_per_s / power_scale_w_;
-  const bool adapt = since_entry_s_ >= adapt_delay_s_;
+  const bool adapt = adaptive_ && since_entry_s_ >= adapt_delay_s_;
   if (std::isfinite(in.dt_s)) since_entry_s_ += in.dt_s;
   const core::RobustNfcStepResult r = rnfc_.step(x_, reference_, in.dt_s, adapt, u_);
   CoupledOutput out;

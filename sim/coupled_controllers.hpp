@@ -77,10 +77,14 @@ class TwoLoopPiController final : public CoupledController {
 class RobustCoupledController final : public CoupledController {
  public:
   /// law: both of the paper's adaptation laws. jacobian: nominal gains, the start of G^.
+  /// adaptive = false never adapts: G^ stays J0, f^ = 0, a_LR = 0, i.e. a static
+  /// decoupler J0^-1 after two integral controllers of gain alpha with reference-rate
+  /// feedforward (the baseline that shows what the adaptation adds).
   /// Throws std::invalid_argument / std::runtime_error from the core controller.
   RobustCoupledController(core::RobustAdaptationLaw law, const CoupledScenario& scenario,
-                          const CutJacobian& jacobian);
+                          const CutJacobian& jacobian, bool adaptive = true);
   [[nodiscard]] std::string_view name() const noexcept override {
+    if (!adaptive_) return "rnfc-fixed";
     return law_ == core::RobustAdaptationLaw::kGradient ? "rnfc-gradient" : "rnfc-robust";
   }
   void reset(double feed_pct, double spindle_pct) noexcept override;
@@ -90,6 +94,7 @@ class RobustCoupledController final : public CoupledController {
 
  private:
   core::RobustAdaptationLaw law_;
+  bool adaptive_;
   double force_scale_n_;
   double power_scale_w_;
   CoupledLoopSettings loop_;

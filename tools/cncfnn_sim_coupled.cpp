@@ -1,5 +1,5 @@
 // cncfnn-sim coupled: two PI pairings and the robust neuro-fuzzy controller
-// (both laws) on one coupled cut; one table (stdout and Markdown), CSV traces
+// (both laws, and with adaptation off) on one coupled cut; one table (stdout and Markdown), CSV traces
 // and a gnuplot figure.
 #include "tools/cncfnn_sim_coupled.hpp"
 
@@ -90,7 +90,7 @@ void write_trace(const std::filesystem::path& path, const std::vector<sim::Coupl
 void write_plot(const std::filesystem::path& dir, const std::string& name, const std::vector<std::string>& labels) {
   const auto script = dir / (name + ".gp");
   std::ofstream gp(script);
-  const char* colours[] = {"#7f7f7f", "#1f77b4", "#2ca02c", "#d62728"};
+  const char* colours[] = {"#7f7f7f", "#1f77b4", "#2ca02c", "#d62728", "#ff7f0e"};
   gp << "set terminal pngcairo size 1400,1100 font ',10'\n"
      << "set output '" << (dir / (name + ".png")).string() << "'\n"
      << "set datafile separator ','\nset key autotitle columnhead noenhanced\nset grid\nset termoption noenhanced\n"
@@ -102,10 +102,10 @@ void write_plot(const std::filesystem::path& dir, const std::string& name, const
     for (std::size_t i = 0; i < labels.size(); ++i) {
       const std::string file = (dir / (name + "-" + labels[i] + ".csv")).string();
       if (i > 0) gp << ", ";
-      gp << "'" << file << "' u 1:" << col << " w l lw 1.5 lc rgb '" << colours[i % 4] << "' t '" << labels[i]
+      gp << "'" << file << "' u 1:" << col << " w l lw 1.5 lc rgb '" << colours[i % 5] << "' t '" << labels[i]
          << (col2 > 0 ? " feed" : "") << "'";
       if (col2 > 0) {
-        gp << ", '" << file << "' u 1:" << col2 << " w l dt 2 lw 1.5 lc rgb '" << colours[i % 4] << "' t '"
+        gp << ", '" << file << "' u 1:" << col2 << " w l dt 2 lw 1.5 lc rgb '" << colours[i % 5] << "' t '"
            << labels[i] << " spindle'";
       }
     }
@@ -155,6 +155,8 @@ int run_coupled_command(const CoupledCommand& cmd, const std::string& materials_
     controllers.push_back(std::make_unique<sim::TwoLoopPiController>(sim::LoopPairing::kCrossed, s.pi_crossed, s.loop));
     controllers.push_back(std::make_unique<sim::RobustCoupledController>(core::RobustAdaptationLaw::kGradient, s, j));
     controllers.push_back(std::make_unique<sim::RobustCoupledController>(core::RobustAdaptationLaw::kRobust, s, j));
+    controllers.push_back(
+        std::make_unique<sim::RobustCoupledController>(core::RobustAdaptationLaw::kGradient, s, j, false));
 
     std::vector<sim::CoupledSummary> runs;
     std::vector<std::string> labels;

@@ -1,6 +1,6 @@
 #pragma once
 // `cncfnn-sim coupled SCENARIO.yaml`: the coupled force / spindle-power
-// experiment (issue 7), four controllers side by side.
+// experiment (issue 7), five controllers side by side.
 
 #include <CLI/CLI.hpp>
 #include <string>

@@ -1,5 +1,5 @@
 #!/bin/sh
-# cncfnn-sim coupled: the four controllers in one table, traces written; a bad
+# cncfnn-sim coupled: the five controllers in one table, traces written; a bad
 # scenario is exit code 2 with the key named.
 set -eu
 sim="$1"
@@ -7,7 +7,7 @@ scenario="$2"
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 "$sim" coupled "$scenario" --out-dir "$dir" --markdown "$dir/table.md" --no-plots > "$dir/out.txt"
-for c in pi-diagonal pi-crossed rnfc-gradient rnfc-robust; do
+for c in pi-diagonal pi-crossed rnfc-gradient rnfc-robust rnfc-fixed; do
   grep -q "^| $c | " "$dir/table.md" || { echo "no row for $c"; exit 1; }
   test -s "$dir/coupled_force_power-$c.csv" || { echo "no trace for $c"; exit 1; }
 done
