@@ -95,17 +95,16 @@ CoupledSummary run_coupled(const CoupledScenario& s, CoupledController& controll
 
   CoupledSummary sum;
   sum.controller = std::string(controller.name());
-  for (const ReferenceStep& r : c.reference_steps) {
-    (void)r;
-    sum.events.push_back({"", -1.0, 0, 0, 0, 0});
-  }
+  // One event per reference step (named by the reference that changed; force
+  // wins if both do), then one per depth change.
+  sum.events.resize(c.reference_steps.size());
   for (std::size_t i = 0; i < c.reference_steps.size(); ++i) {
     const double prev_f = i == 0 ? c.reference_force_n : c.reference_steps[i - 1].force_n;
     sum.events[i].kind = c.reference_steps[i].force_n != prev_f ? "force_ref" : "power_ref";
   }
   const std::vector<double> depth_x = depth_change_positions(s.machine.geometry);
   const std::size_t first_depth_event = sum.events.size();
-  for (std::size_t i = 0; i < depth_x.size(); ++i) sum.events.push_back({"depth", -1.0, 0, 0, 0, 0});
+  sum.events.resize(first_depth_event + depth_x.size(), CoupledEvent{"depth"});
   std::size_t next_depth = 0;
   const double tool_radius_mm = 0.5 * s.machine.tool.diameter_mm;
   std::vector<OpenEvent> open;
