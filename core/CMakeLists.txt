@@ -29,3 +29,4 @@ target_sources(cncfnn_core PRIVATE
   robust_neuro_fuzzy_controller.cpp
 )
 target_sources(cncfnn_core PRIVATE fopdt_identification.cpp)
+target_sources(cncfnn_core PRIVATE pi_margin_tuning.cpp)

@@ -105,11 +105,13 @@ LearnResult CombinedLearner::ebp_step(FnnNetwork& network,
     grad_.centre += w * j.centre;
     grad_.sigma += w * j.sigma;
     grad_.wf += w * j.wf;
+    grad_.w23 += w * j.w23;  // 0 x 0 for Gaussian terms
     if (config_.cost == CostKind::kQuadratic) {
       sens_.wa += j.wa.cwiseAbs2();
       sens_.centre += j.centre.cwiseAbs2();
       sens_.sigma += j.sigma.cwiseAbs2();
       sens_.wf += j.wf.cwiseAbs2();
+      sens_.w23 += j.w23.cwiseAbs2();
     }
   }
   if (config_.cost == CostKind::kQuartic) {
@@ -119,23 +121,26 @@ LearnResult CombinedLearner::ebp_step(FnnNetwork& network,
     sens_.centre = (grad_.centre / cost).cwiseAbs2();
     sens_.sigma = (grad_.sigma / cost).cwiseAbs2();
     sens_.wf = (grad_.wf / cost).cwiseAbs2();
+    sens_.w23 = (grad_.w23 / cost).cwiseAbs2();
   }
   // Rates per group; B = sum_p eta_p s_p.
   double eta_wa = config_.eta_wa, eta_c = config_.eta_centre;
-  double eta_s = config_.eta_sigma, eta_f = config_.eta_wf;
+  double eta_s = config_.eta_sigma, eta_f = config_.eta_wf, eta_w = config_.eta_w23;
   if (config_.rate_mode == RateMode::kOptimal) {
     const double weighted = config_.weight_wa * sens_.wa.sum() +
                             config_.weight_centre * sens_.centre.sum() +
-                            config_.weight_sigma * sens_.sigma.sum() + config_.weight_wf * sens_.wf.sum();
+                            config_.weight_sigma * sens_.sigma.sum() + config_.weight_wf * sens_.wf.sum() +
+                            config_.weight_w23 * sens_.w23.sum();
     if (!(weighted > 0.0) || !std::isfinite(weighted)) return r;  // nothing to learn from
     const double alpha = config_.step_fraction / weighted;
     eta_wa = alpha * config_.weight_wa;
     eta_c = alpha * config_.weight_centre;
     eta_s = alpha * config_.weight_sigma;
     eta_f = alpha * config_.weight_wf;
+    eta_w = alpha * config_.weight_w23;
   }
   double bound = eta_wa * sens_.wa.sum() + eta_c * sens_.centre.sum() + eta_s * sens_.sigma.sum() +
-                 eta_f * sens_.wf.sum();
+                 eta_f * sens_.wf.sum() + eta_w * sens_.w23.sum();
   if (!std::isfinite(bound)) {
     r.flags |= kControllerFlagUpdateRejected;
     return r;
@@ -146,6 +151,7 @@ LearnResult CombinedLearner::ebp_step(FnnNetwork& network,
     eta_c *= scale;
     eta_s *= scale;
     eta_f *= scale;
+    eta_w *= scale;
     bound = config_.max_step_fraction;
     r.flags |= kControllerFlagRateLimited;
   }
@@ -155,13 +161,18 @@ LearnResult CombinedLearner::ebp_step(FnnNetwork& network,
   candidate_.sigma = now.sigma - eta_s * grad_.sigma;
   candidate_.wf = now.wf - eta_f * grad_.wf;
   candidate_.we = now.we;
-  candidate_.w23 = now.w23;  // FNN5 component weights: not trained by EBP yet (docs/lee-teng.md)
+  candidate_.w23 = now.w23 - eta_w * grad_.w23;
   r.flags |= apply_guards(candidate_);
   if (!candidate_.all_finite()) {
     r.flags |= kControllerFlagUpdateRejected;
     return r;
   }
   std::swap(candidate_, network.mutable_params());
+  if (network.fnn5_term_count() > 0 && eta_w > 0.0) {
+    // Keep eq. (22) current: the moved weights may have moved a term's extrema.
+    network.refresh_fnn5_extrema(next_fnn5_term_);
+    next_fnn5_term_ = (next_fnn5_term_ + 1) % network.fnn5_term_count();
+  }
   r.bound = bound;
   r.updated = true;
   return r;

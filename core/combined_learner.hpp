@@ -1,7 +1,9 @@
 #pragma once
 // Combined learning (CL) of Zhou et al., Section 3, with the slips of the paper
 // fixed (NOTES.md items 2-6):
-//   EBP phase: gradient descent on wa, C, sigma, wf with the analytic gradients
+//   EBP phase: gradient descent on wa, C, sigma, wf (and, for FNN5 terms, the
+//     component weights w23, after each such update one term's extrema are
+//     re-located, round robin) with the analytic gradients
 //     of FnnNetwork::backward(). Rates fixed or the one-step optimum; in both
 //     modes the joint bound B = sum_p eta_p s_p is capped at max_step_fraction
 //     (< 2) on every update, where s_p = sum_k (de_k/dw_p)^2 for the quadratic
@@ -94,6 +96,7 @@ class CombinedLearner {
   Eigen::VectorXd seed_;
   Eigen::VectorXd phi_;
   Eigen::VectorXd delta_;
+  int next_fnn5_term_ = 0;  // round robin of FnnNetwork::refresh_fnn5_extrema(term)
 };
 
 }  // namespace cncfnn::core

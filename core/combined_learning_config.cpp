@@ -29,10 +29,12 @@ std::vector<std::string> CombinedLearningConfig::problems() const {
   check(p, "eta_centre", eta_centre, 0, kBig, false, false);
   check(p, "eta_sigma", eta_sigma, 0, kBig, false, false);
   check(p, "eta_wf", eta_wf, 0, kBig, false, false);
+  check(p, "eta_w23", eta_w23, 0, kBig, false, false);
   check(p, "weight_wa", weight_wa, 0, kBig, false, false);
   check(p, "weight_centre", weight_centre, 0, kBig, false, false);
   check(p, "weight_sigma", weight_sigma, 0, kBig, false, false);
   check(p, "weight_wf", weight_wf, 0, kBig, false, false);
+  check(p, "weight_w23", weight_w23, 0, kBig, false, false);
   check(p, "max_step_fraction", max_step_fraction, 0, 2, true, true);
   check(p, "step_fraction", step_fraction, 0, max_step_fraction, true, false);
   check(p, "eps_ebp", eps_ebp, 0, kBig, true, false);

@@ -28,11 +28,14 @@ struct CombinedLearningConfig {
   double eta_centre = 1e-2;
   double eta_sigma = 1e-2;
   double eta_wf = 1e-3;
+  /// FNN5 component weights w23 (MembershipKind::kFnn5 only; 0 freezes them).
+  double eta_w23 = 1e-2;
   // kOptimal: relative share of each group in the normalised step.
   double weight_wa = 1.0;
   double weight_centre = 1.0;
   double weight_sigma = 1.0;
   double weight_wf = 1.0;
+  double weight_w23 = 1.0;  ///< FNN5 only
   /// kOptimal: target of B = sum_p eta_p s_p (1 = the one-step optimum).
   double step_fraction = 1.0;
   /// Hard cap on B enforced on every EBP update in both modes; must be < 2.

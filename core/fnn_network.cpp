@@ -12,8 +12,10 @@ FnnNetwork::FnnNetwork(const FnnShape& shape)
   if (shape.membership == MembershipKind::kFnn5) {
     // Evaluators only; their centre, sigma and weights come from params_ on use.
     const std::vector<double> zero(kFnn5Components, 0.0);
-    fnn5_.assign(static_cast<std::size_t>(shape.inputs * shape.terms),
-                 Fnn5Membership(0.0, 1.0, Fnn5Membership::kDefaultComponentSigmaRatio, zero, 0.0));
+    Fnn5Membership term(0.0, 1.0, Fnn5Membership::kDefaultComponentSigmaRatio, zero, 0.0);
+    term.set_form(Fnn5Form::kNormalised);
+    fnn5_.assign(static_cast<std::size_t>(shape.inputs * shape.terms), term);
+    fnn5_clamped_.assign(fnn5_.size(), 0);
   }
   const int n = shape_.inputs;
   int stride = 1;
@@ -31,6 +33,7 @@ FnnNetwork::FnnNetwork(const FnnShape& shape)
   gf_ = Eigen::VectorXd::Zero(shape_.outputs);
   dp_ = Eigen::VectorXd::Zero(rules_);
   dmu_ = Eigen::MatrixXd::Zero(n, shape_.terms);
+  refresh_fnn5_extrema();
 }
 
 FnnNetwork::FnnNetwork(const FnnShape& shape, const FnnParams& params) : FnnNetwork(shape) {
@@ -47,6 +50,28 @@ void FnnNetwork::set_params(const FnnParams& params) {
   params_.we = params.we;
   params_.wf = params.wf;
   params_.w23 = params.w23;
+  refresh_fnn5_extrema();
+}
+
+void FnnNetwork::refresh_fnn5_extrema(int term) noexcept {
+  if (term < 0 || term >= fnn5_term_count()) return;
+  // Whole interval (eq. 22); normalise() in the kNormalised form only moves x_lo, x_hi.
+  fnn5_term(term / shape_.terms, term % shape_.terms).normalise(Fnn5Normalisation::kMinMax);
+}
+
+void FnnNetwork::refresh_fnn5_extrema() noexcept {
+  for (int t = 0; t < fnn5_term_count(); ++t) refresh_fnn5_extrema(t);
+}
+
+Fnn5Membership FnnNetwork::fnn5_membership(int i, int j) const noexcept {
+  Fnn5Membership term = fnn5_[static_cast<std::size_t>(i * shape_.terms + j)];
+  term.set_centre(params_.centre(i, j));
+  term.set_sigma(params_.sigma(i, j));
+  auto w = term.weights();
+  for (int k = 0; k < kFnn5Components; ++k) {
+    w[static_cast<std::size_t>(k)] = params_.w23(i * shape_.terms + j, k);
+  }
+  return term;
 }
 
 int FnnNetwork::term_of_rule(int rule, int input) const noexcept {
@@ -83,7 +108,13 @@ const Eigen::VectorXd& FnnNetwork::forward(const Eigen::Ref<const Eigen::VectorX
   // fixed-size kernel the compiler can unroll; the result is identical.
   if (shape_.membership == MembershipKind::kFnn5) {
     for (int i = 0; i < n; ++i) {
-      for (int j = 0; j < shape_.terms; ++j) mu_(i, j) = fnn5_term(i, j).value(u_(i));
+      for (int j = 0; j < shape_.terms; ++j) {
+        // Between extrema refreshes a trained term can overshoot [0, 1] a little.
+        const double v = fnn5_term(i, j).value(u_(i));
+        const double c = std::clamp(v, 0.0, 1.0);
+        fnn5_clamped_[static_cast<std::size_t>(i * shape_.terms + j)] = c != v ? 1 : 0;
+        mu_(i, j) = c;
+      }
     }
     fire_rules();
   } else if (n == 2 && shape_.terms == 7 && shape_.tnorm == TNorm::kMin) {
@@ -224,6 +255,7 @@ void FnnNetwork::backward(const Eigen::Ref<const Eigen::VectorXd>& dj_do,
     for (int i = 0; i < n; ++i) {
       double dj_du = 0.0;
       for (int j = 0; j < t; ++j) {
+        if (fnn5_clamped_[static_cast<std::size_t>(i * t + j)] != 0) continue;  // flat there
         const Fnn5Membership& term = fnn5_term(i, j);
         term.gradient(u_(i), g);
         const double dm = dmu_(i, j);

@@ -3,7 +3,10 @@
 //   A  x_i                                  inputs
 //   B  u_i = clamp(wa_i x_i, -U, U)         scaling (clamp: see below)
 //   C  mu_ij = exp(-(u_i - C_ij)^2 / s_ij^2) membership (MembershipKind::kFnn5:
-//      Lee-Teng's expansion zeta + sum_k w23_ijk g_k(u_i), kExpansion form, zeta 0)
+//      Lee-Teng's expansion e = sum_k w23_ijk g_k(u_i), normalised as eq. (22)
+//      in the kNormalised form (e - e(x_lo)) / (e(x_hi) - e(x_lo)) and clamped
+//      to [0, 1]; x_lo, x_hi are the term's extrema, refreshed by
+//      refresh_fnn5_extrema(), see docs/lee-teng.md)
 //   D  d_l = min_i mu_{i,j_i(l)}  (or product)
 //   E  p_l = d_l / sum(d)                   normalisation
 //   F  f_k = sum_l We_kl p_l                singleton consequents
@@ -58,7 +61,20 @@ class FnnNetwork {
   /// Direct access for the learner. Keep sizes unchanged.
   [[nodiscard]] FnnParams& mutable_params() noexcept { return params_; }
   /// Copies values (sizes must match; checked, throws std::invalid_argument).
+  /// FNN5: then re-locates every term's extrema (refresh_fnn5_extrema()).
   void set_params(const FnnParams& params);
+
+  // FNN5 terms (MembershipKind::kFnn5; no-ops for Gaussian terms). Term index
+  // i T + j. Each term keeps the arg-min / arg-max of its expansion over its
+  // interval [C - 2 sigma, C + 2 sigma] (relative to C and sigma), so that its
+  // value is exactly min-max normalised (eq. 22) right after a refresh and a
+  // smooth function of the parameters in between. A refresh costs ~1e3 exp()
+  // per term and allocates nothing; the learner refreshes one term per update.
+  [[nodiscard]] int fnn5_term_count() const noexcept { return static_cast<int>(fnn5_.size()); }
+  void refresh_fnn5_extrema(int term) noexcept;
+  void refresh_fnn5_extrema() noexcept;
+  /// Term (i, j) with the current parameters and extrema (tests, tools).
+  [[nodiscard]] Fnn5Membership fnn5_membership(int i, int j) const noexcept;
 
   /// Layers A-G for input `x` (n entries). Caches every layer for backward().
   const Eigen::VectorXd& forward(const Eigen::Ref<const Eigen::VectorXd>& x) noexcept;
@@ -115,6 +131,7 @@ class FnnNetwork {
   Eigen::VectorXd dp_;           // dJ/dp
   Eigen::MatrixXd dmu_;          // dJ/dmu
   std::vector<Fnn5Membership> fnn5_;  // n T evaluators (kFnn5 only), synced from params_
+  std::vector<unsigned char> fnn5_clamped_;  // forward() clamped term i T + j to [0, 1]
 };
 
 }  // namespace cncfnn::core

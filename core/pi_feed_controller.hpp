@@ -20,6 +20,8 @@ struct PiFeedControllerConfig {
   double min_override_pct = 10.0;
   double max_override_pct = 200.0;
   double windup_tolerance_pct = 1.5;
+  /// Gains from core/pi_margin_tuning.hpp; only changes name() to "pi_gpm".
+  bool tuned_from_margins = false;
 };
 
 class PiFeedController final : public FeedController {
@@ -27,7 +29,9 @@ class PiFeedController final : public FeedController {
   /// Throws std::invalid_argument for negative gains or min > max.
   explicit PiFeedController(const PiFeedControllerConfig& config);
 
-  [[nodiscard]] std::string_view name() const noexcept override { return "pi"; }
+  [[nodiscard]] std::string_view name() const noexcept override {
+    return config_.tuned_from_margins ? "pi_gpm" : "pi";
+  }
   void reset(double override_pct) noexcept override;
   [[nodiscard]] FeedControlOutput step(const FeedControlInput& in) noexcept override;
 

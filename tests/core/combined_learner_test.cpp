@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -250,14 +252,25 @@ TEST(CombinedLearningConfig, ProblemsNameFieldValueAndRange) {
   EXPECT_THROW(c.validate(), std::invalid_argument);
 }
 
+TEST(CombinedLearningConfig, NegativeOrNonFiniteW23RateIsRejectedByName) {
+  CombinedLearningConfig c;
+  c.eta_w23 = -1.0;
+  c.weight_w23 = std::numeric_limits<double>::quiet_NaN();
+  const auto p = c.problems();
+  ASSERT_EQ(p.size(), 2u);
+  EXPECT_EQ(p[0], "eta_w23 = -1: must be in [0, 1e+12]");
+  EXPECT_EQ(p[1], "weight_w23 = nan: must be in [0, 1e+12]");
+}
+
 }  // namespace
 }  // namespace cncfnn::core
 
 namespace cncfnn::core {
+namespace {
 
-// With FNN5 terms the EBP step moves centres and widths through the FNN5
-// gradient and keeps the (not yet trained) component weights w23 as they are.
-TEST(CombinedLearner, EbpWithFnn5TermsKeepsTheComponentWeightsAndStaysFinite) {
+// With FNN5 terms and eta_w23 = 0 the EBP step moves centres and widths
+// through the FNN5 gradient and leaves the component weights w23 as they are.
+TEST(CombinedLearner, EbpWithFnn5TermsAndZeroW23RateKeepsTheComponentWeights) {
   FnnShape s;
   s.membership = MembershipKind::kFnn5;
   FnnParams p = default_params(s, std::vector<double>{1.0, 1.0}, std::vector<double>{1.0});
@@ -266,6 +279,7 @@ TEST(CombinedLearner, EbpWithFnn5TermsKeepsTheComponentWeightsAndStaysFinite) {
   CombinedLearningConfig c;
   c.eps_ebp = 1e-12;
   c.eps_sn = 1e-13;
+  c.weight_w23 = 0.0;
   CombinedLearner learner(net, c);
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-5.0, 5.0);
@@ -283,4 +297,229 @@ TEST(CombinedLearner, EbpWithFnn5TermsKeepsTheComponentWeightsAndStaysFinite) {
   EXPECT_GT((net.params().centre - p.centre).cwiseAbs().maxCoeff(), 0.0);
 }
 
+FnnNetwork fnn5_network(unsigned seed) {
+  FnnShape s;
+  s.membership = MembershipKind::kFnn5;
+  FnnParams p = default_params(s, std::vector<double>{1.0, 1.0}, std::vector<double>{1.0});
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> jitter(-0.1, 0.1);
+  for (Eigen::Index r = 0; r < p.w23.rows(); ++r) {
+    for (Eigen::Index k = 0; k < p.w23.cols(); ++k) p.w23(r, k) += jitter(rng);
+  }
+  return FnnNetwork(s, p);
+}
+
+// The learner's w23 step is -eta_w23 dJ/dw23; recovered from the step it matches
+// central differences of J = e^2 / 2 at the pre-step parameters (min t-norm,
+// 2 x 7 FNN5 network, layer-E normalisation, eq. 22 normalised terms).
+TEST(CombinedLearner, W23StepIsTheRateTimesTheFiniteDifferenceGradientOfTheCost) {
+  FnnNetwork net = fnn5_network(3);
+  CombinedLearningConfig c;
+  c.rate_mode = RateMode::kFixed;
+  c.eta_wa = c.eta_centre = c.eta_sigma = c.eta_wf = 0.0;
+  c.eta_w23 = 1e-3;
+  CombinedLearner learner(net, c);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-4.5, 4.5);
+  int checked = 0, nonzero = 0;
+  for (int trial = 0; trial < 6; ++trial) {
+    const Eigen::Vector2d x(u(rng), u(rng));
+    const double y = target(x);
+    FnnNetwork probe = net;
+    Eigen::VectorXd e(1);
+    e(0) = y - net.forward(x)(0);
+    const Eigen::MatrixXd before = net.params().w23;
+    const LearnResult r = learner.ebp_step(net, e);
+    ASSERT_TRUE(r.updated);
+    ASSERT_EQ(r.flags & kControllerFlagRateLimited, 0u);
+    const Eigen::MatrixXd analytic = -(net.params().w23 - before) / c.eta_w23;
+    auto cost = [&](Eigen::Index row, Eigen::Index k, double h) {
+      double& w = probe.mutable_params().w23(row, k);
+      const double saved = w;
+      w = saved + h;
+      const double up = 0.5 * std::pow(y - probe.forward(x)(0), 2);
+      w = saved - h;
+      const double down = 0.5 * std::pow(y - probe.forward(x)(0), 2);
+      w = saved;
+      return (up - down) / (2 * h);
+    };
+    for (Eigen::Index row = 0; row < before.rows(); ++row) {
+      for (Eigen::Index k = 0; k < before.cols(); ++k) {
+        const double numeric = cost(row, k, 1e-6);
+        EXPECT_NEAR(analytic(row, k), numeric, 1e-6 * (1.0 + std::abs(numeric)))
+            << "trial " << trial << " row " << row << " k " << k;
+        ++checked;
+        if (std::abs(numeric) > 1e-6) ++nonzero;
+      }
+    }
+  }
+  EXPECT_EQ(checked, 6 * 14 * kFnn5Components);
+  EXPECT_GT(nonzero, 50);  // the check saw real gradients, not only zeros
+}
+
+// Theorem 1 extended by the w23 share: B = sum_p eta_p (do/dw_p)^2 < 2 on every
+// update, with rates 5x too large, recovered independently from the actual
+// parameter change: dw_p = eta_p e do/dw_p, so sum_p dw_p do/dw_p / e = B.
+TEST(CombinedLearner, JointBoundWithTheW23ShareHoldsOnEveryUpdateOfALongRandomRun) {
+  for (auto mode : {RateMode::kFixed, RateMode::kOptimal}) {
+    FnnNetwork net = fnn5_network(11);
+    CombinedLearningConfig c;
+    c.rate_mode = mode;
+    c.eta_wa = c.eta_centre = c.eta_sigma = c.eta_wf = c.eta_w23 = 5.0;
+    c.eps_ebp = 1e-12;  // stay in EBP
+    c.eps_sn = 1e-13;
+    // Loose guards, so that most updates are pure gradient steps to recover B from.
+    c.min_sigma = 1e-3;
+    c.min_centre_gap = 0.0;
+    c.gain_ratio_min = 1e-3;
+    c.gain_ratio_max = 1e3;
+    CombinedLearner learner(net, c);
+    const FnnParams start = net.params();
+    std::mt19937 rng(13);
+    std::uniform_real_distribution<double> u(-6.5, 6.5);
+    FnnParams g(net.shape());
+    Eigen::VectorXd one = Eigen::VectorXd::Ones(1);
+    int recovered = 0, limited = 0;
+    double worst = 0.0;
+    for (int k = 0; k < 6000; ++k) {
+      const Eigen::Vector2d x(u(rng), u(rng));
+      Eigen::VectorXd e(1);
+      e(0) = target(x) - net.forward(x)(0);
+      net.backward(one, g);  // do/dw at the pre-step parameters
+      const FnnParams before = net.params();
+      const LearnResult r = learner.learn(net, e);
+      ASSERT_EQ(r.phase, LearningPhase::kEbp);
+      ASSERT_TRUE(net.params().all_finite());
+      if (!r.updated) continue;
+      ASSERT_LT(r.bound, 2.0) << "step " << k;
+      if ((r.flags & kControllerFlagRateLimited) != 0) ++limited;
+      if ((r.flags & kControllerFlagParamClamped) != 0 || std::abs(e(0)) < 1e-9) continue;
+      const FnnParams& now = net.params();
+      const double s = ((now.wa - before.wa).dot(g.wa) +
+                        ((now.centre - before.centre).array() * g.centre.array()).sum() +
+                        ((now.sigma - before.sigma).array() * g.sigma.array()).sum() +
+                        (now.wf - before.wf).dot(g.wf) +
+                        ((now.w23 - before.w23).array() * g.w23.array()).sum()) /
+                       e(0);
+      ASSERT_LT(s, 2.0) << "step " << k;
+      EXPECT_NEAR(s, r.bound, 1e-9 * (1.0 + r.bound)) << "step " << k;
+      worst = std::max(worst, s);
+      ++recovered;
+    }
+    // With 5x rates the fixed mode often pushes centres into the universe edge
+    // (guard acts, B not recoverable); the steps in between still count.
+    EXPECT_GT(recovered, 400);
+    if (mode == RateMode::kFixed) {
+      EXPECT_GT(limited, 400);  // the cap really acted
+    }
+    EXPECT_GT((net.params().w23 - start.w23).cwiseAbs().maxCoeff(), 0.05);  // w23 really trained
+    std::printf("mode %d: %d updates recovered, largest B %.6f\n", static_cast<int>(mode), recovered,
+                worst);
+  }
+}
+
+// 1 input, 5 terms, product t-norm, fixed rates (SN fits We, EBP centres and
+// widths at 1e-2): the same learner with Gaussian terms, FNN5 terms with w23
+// frozen (eta_w23 = 0) and FNN5 terms with w23 trained. Lee-Teng's point:
+// terms that need not be convex bells fit what the bells cannot.
+double fit_mse(MembershipKind kind, double eta_w23, double (*f)(double)) {
+  FnnShape s;
+  s.inputs = 1;
+  s.terms = 5;
+  s.tnorm = TNorm::kProduct;
+  s.membership = kind;
+  FnnNetwork net(s, default_params(s, std::vector<double>{1.0}, std::vector<double>{1.0}));
+  CombinedLearningConfig c;
+  c.rate_mode = RateMode::kFixed;
+  c.eta_wa = c.eta_wf = 0.0;
+  c.eta_centre = c.eta_sigma = 1e-2;
+  c.eta_w23 = eta_w23;
+  CombinedLearner learner(net, c);
+  std::vector<double> xs;
+  for (int k = 0; k <= 120; ++k) xs.push_back(-6.0 + 0.1 * k);
+  std::mt19937 rng(1);
+  Eigen::VectorXd x(1), e(1);
+  for (int epoch = 0; epoch < 150; ++epoch) {
+    std::shuffle(xs.begin(), xs.end(), rng);
+    for (double v : xs) {
+      x(0) = v;
+      e(0) = f(v) - net.forward(x)(0);
+      learner.sn_step(net, e);
+      e(0) = f(v) - net.forward(x)(0);
+      learner.ebp_step(net, e);
+    }
+  }
+  net.refresh_fnn5_extrema();
+  double sum = 0.0;
+  for (double v : xs) {
+    x(0) = v;
+    sum += std::pow(f(v) - net.forward(x)(0), 2);
+  }
+  return sum / static_cast<double>(xs.size());
+}
+
+double wave(double x) { return 4.0 * std::sin(0.8 * x); }
+double ramp_with_kinks(double x) { return x < 0.0 ? -4.0 : (x < 3.0 ? 4.0 * std::sin(1.5 * x) : -2.0); }
+
+TEST(CombinedLearner, TrainingW23FitsWhatGaussianTermsCannot) {
+  struct Case {
+    const char* name;
+    double (*f)(double);
+    double ratio;  // trained MSE must be below ratio x the better of the other two
+  };
+  for (const Case& k : {Case{"wave", wave, 0.2}, Case{"ramp with kinks", ramp_with_kinks, 0.6}}) {
+    const double gaussian = fit_mse(MembershipKind::kGaussian, 0.0, k.f);
+    const double frozen = fit_mse(MembershipKind::kFnn5, 0.0, k.f);
+    const double trained = fit_mse(MembershipKind::kFnn5, 0.1, k.f);
+    std::printf("%s: fit MSE Gaussian %.4g, FNN5 w23 frozen %.4g, FNN5 w23 trained %.4g\n", k.name, gaussian,
+                frozen, trained);
+    EXPECT_LT(trained, k.ratio * std::min(gaussian, frozen)) << k.name;
+  }
+}
+
+// Eq. (22) in the Zhou network: after the long run above every FNN5 term is
+// within [0, 1] on its whole interval [C - 2 sigma, C + 2 sigma] up to the
+// drift since its last round-robin refresh, and exactly after a refresh.
+TEST(CombinedLearner, EveryFnn5MembershipStaysInTheUnitIntervalAfterALongTrainingRun) {
+  FnnNetwork net = fnn5_network(17);
+  CombinedLearningConfig c;
+  c.eps_ebp = 1e-12;
+  c.eps_sn = 1e-13;
+  CombinedLearner learner(net, c);
+  const Eigen::MatrixXd start = net.params().w23;
+  std::mt19937 rng(19);
+  std::uniform_real_distribution<double> u(-6.5, 6.5);
+  for (int k = 0; k < 20000; ++k) {
+    const Eigen::Vector2d x(u(rng), u(rng));
+    Eigen::VectorXd e(1);
+    e(0) = target(x) + std::sin(2.0 * x(0)) - net.forward(x)(0);
+    learner.learn(net, e);
+  }
+  EXPECT_GT((net.params().w23 - start).cwiseAbs().maxCoeff(), 0.1);  // terms really reshaped
+  auto excursion = [&net]() {
+    double worst = 0.0, lo = 1e9, hi = -1e9;
+    for (int i = 0; i < 2; ++i) {
+      for (int j = 0; j < 7; ++j) {
+        const Fnn5Membership m = net.fnn5_membership(i, j);
+        for (int p = 0; p <= 4000; ++p) {
+          const double v = m.value(m.lower() + (m.upper() - m.lower()) * p / 4000.0);
+          worst = std::max({worst, -v, v - 1.0});
+          lo = std::min(lo, v);
+          hi = std::max(hi, v);
+        }
+      }
+    }
+    return std::array<double, 3>{worst, lo, hi};
+  };
+  const auto stale = excursion();
+  net.refresh_fnn5_extrema();
+  const auto fresh = excursion();
+  std::printf("outside [0, 1]: %.3g before the final refresh, %.3g after\n", stale[0], fresh[0]);
+  EXPECT_LT(stale[0], 0.02);
+  EXPECT_LT(fresh[0], 1e-12);
+  EXPECT_NEAR(fresh[1], 0.0, 1e-6);  // tight: the range really is [0, 1]
+  EXPECT_NEAR(fresh[2], 1.0, 1e-6);
+}
+
+}  // namespace
 }  // namespace cncfnn::core

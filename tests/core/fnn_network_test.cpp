@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -343,9 +344,11 @@ TEST(FnnNetworkGradient, Fnn5TermsProductTNormThreeInputsTwoOutputsMatchFiniteDi
   check_gradients(TNorm::kProduct, 3, 2, 22, MembershipKind::kFnn5);
 }
 
-// Untrained FNN5 parameters reproduce the Gaussian network (the w23 rows are
-// the least-squares fit of the Gaussian on each term's interval).
-TEST(FnnNetwork, Fnn5TermsStartAsTheGaussianNetwork) {
+// Untrained FNN5 parameters give the Gaussian network's memberships under
+// eq. (22): the w23 rows are the least-squares fit of exp(-t^2) on the term's
+// interval |t| <= 2, and min-max normalisation over the interval maps it to
+// (g - e^-4) / (1 - e^-4), 0 outside (the price of eq. 22: compact support).
+TEST(FnnNetwork, Fnn5TermsStartAsTheMinMaxNormalisedGaussianNetwork) {
   std::mt19937 rng(23);
   FnnShape gauss = shape_of(2, 7, 1, TNorm::kProduct);
   FnnShape fnn5 = gauss;
@@ -359,10 +362,18 @@ TEST(FnnNetwork, Fnn5TermsStartAsTheGaussianNetwork) {
   p5.wf = pg.wf;
   FnnNetwork a(gauss, pg);
   FnnNetwork b(fnn5, p5);
+  const double floor = std::exp(-4.0);
   std::uniform_real_distribution<double> ux(-4.0, 4.0);
   for (int trial = 0; trial < 50; ++trial) {
     const Eigen::Vector2d x(ux(rng), ux(rng));
-    EXPECT_NEAR(a.forward(x)(0), b.forward(x)(0), 0.05) << "trial " << trial;
+    a.forward(x);
+    b.forward(x);
+    for (int i = 0; i < 2; ++i) {
+      for (int j = 0; j < 7; ++j) {
+        const double expected = std::max(0.0, (a.membership()(i, j) - floor) / (1.0 - floor));
+        EXPECT_NEAR(b.membership()(i, j), expected, 3e-3) << "trial " << trial << " term " << i << "," << j;
+      }
+    }
   }
 }
 
