@@ -53,6 +53,7 @@ controller:
   checkpoint_period_s: 1.0   # healthy learning this long -> "last good model"
   fnn:
     tnorm: min               # min | product
+    membership: gaussian     # gaussian | fnn5 (Lee-Teng terms, 9 small Gaussians each)
     error_range_n: 200
     error_rate_range_n_per_s: 3000
     output_gain_pct: 3
@@ -64,6 +65,7 @@ controller:
       eta_centre: 0.01
       eta_sigma: 0.01
       eta_wf: 0.001
+      eta_w23: 0.01          # fnn5 only: the terms' component weights (0 freezes them)
       step_fraction: 1.0
       max_step_fraction: 1.5
       eps_ebp: 0.01
@@ -73,6 +75,8 @@ controller:
       min_sigma: 0.25
       consequent_limit: 6
   pi:
+    tuning: fixed            # fixed: kp, ki below | margins: plant_gain_n_per_pct,
+                             # plant_time_constant_s, plant_dead_time_s, gain_margin, phase_margin_deg
     kp_pct_per_n: 0.01
     ki_pct_per_n_s: 0.5
   constant:

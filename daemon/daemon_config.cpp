@@ -108,6 +108,7 @@ void read_learning(ConfigNode n, core::CombinedLearningConfig& c) {
   c.eta_centre = n.get<double>("eta_centre", positive);
   c.eta_sigma = n.get<double>("eta_sigma", positive);
   c.eta_wf = n.get<double>("eta_wf", positive);
+  c.eta_w23 = n.get<double>("eta_w23", Range::closed(0.0, kBig));  // FNN5 only; 0 freezes w23
   c.step_fraction = n.get<double>("step_fraction", Range::open(0.0, 2.0));
   c.max_step_fraction = n.get<double>("max_step_fraction", Range::open(0.0, 2.0));
   c.eps_ebp = n.get<double>("eps_ebp", positive);
@@ -121,6 +122,8 @@ void read_learning(ConfigNode n, core::CombinedLearningConfig& c) {
 
 void read_fnn(ConfigNode n, core::FnnFeedControllerConfig& c) {
   c.tnorm = n.get_enum<core::TNorm>("tnorm", {{"min", core::TNorm::kMin}, {"product", core::TNorm::kProduct}});
+  c.membership = n.get_enum<core::MembershipKind>(  // fnn5: 9 components per term (kFnn5Components)
+      "membership", {{"gaussian", core::MembershipKind::kGaussian}, {"fnn5", core::MembershipKind::kFnn5}});
   c.error_range_n = n.get<double>("error_range_n", Range::open_closed(0.0, 1e6));
   c.error_rate_range_n_per_s = n.get<double>("error_rate_range_n_per_s", Range::open_closed(0.0, 1e9));
   c.output_gain_pct = n.get<double>("output_gain_pct", Range::open_closed(0.0, 100.0));
@@ -140,8 +143,30 @@ void read_controller(ConfigNode n, ControllerConfig& c) {
   c.fnn.learning = c.kind != ControllerKind::kFuzzy;
   c.fnn.period_s = static_cast<double>(c.period_us) * 1e-6;
   ConfigNode pi = n.child("pi");
-  c.pi.kp_pct_per_n = pi.get<double>("kp_pct_per_n", 0.0, 100.0);
-  c.pi.ki_pct_per_n_s = pi.get<double>("ki_pct_per_n_s", 0.0, 10'000.0);
+  c.pi.from_margins = pi.get_enum<bool>("tuning", {{"fixed", false}, {"margins", true}});
+  if (!c.pi.from_margins) {
+    c.pi.kp_pct_per_n = pi.get<double>("kp_pct_per_n", 0.0, 100.0);
+    c.pi.ki_pct_per_n_s = pi.get<double>("ki_pct_per_n_s", 0.0, 10'000.0);
+  } else {  // gains from an identified FOPDT model and gain/phase margins (Lee-Teng)
+    const Range positive = Range::open_closed(0.0, 1e6);
+    c.pi.plant.gain = pi.get<double>("plant_gain_n_per_pct", positive);
+    c.pi.plant.time_constant_s = pi.get<double>("plant_time_constant_s", positive);
+    c.pi.plant.dead_time_s = pi.get<double>("plant_dead_time_s", Range::closed(0.0, 100.0));
+    c.pi.spec.gain_margin = pi.get<double>("gain_margin", Range::open_closed(1.0, 20.0), c.pi.spec.gain_margin);
+    c.pi.spec.phase_margin_deg =
+        pi.get<double>("phase_margin_deg", Range::open(0.0, 90.0), c.pi.spec.phase_margin_deg);
+    if (c.pi.plant.gain > 0.0 && c.pi.plant.time_constant_s > 0.0) {
+      try {
+        const core::PiMarginTuning t = core::tune_pi_from_margins(
+            c.pi.plant, c.pi.spec, static_cast<double>(c.period_us) * 1e-6, core::PiFeedControllerConfig{});
+        c.pi.kp_pct_per_n = t.config.kp_pct_per_n;
+        c.pi.ki_pct_per_n_s = t.config.ki_pct_per_n_s;
+        c.pi.achieved = t.margins;
+      } catch (const std::invalid_argument& e) {
+        pi.fail("gain_margin", e.what());
+      }
+    }
+  }
   c.constant.override_pct = n.child("constant").get<double>("override_pct", 0.0, 254.0);
 }
 

@@ -9,6 +9,7 @@
 
 #include "core/fnn_feed_controller.hpp"
 #include "core/force_conditioner.hpp"
+#include "core/pi_margin_tuning.hpp"
 #include "core/safety_supervisor.hpp"
 #include "daemon/rt_setup.hpp"
 #include "hal/emulated_force_source.hpp"
@@ -52,6 +53,12 @@ struct ConditioningConfig {
 struct PiConfig {
   double kp_pct_per_n = 0.01;      ///< override change per N of error
   double ki_pct_per_n_s = 0.5;     ///< override change per N*s of error
+  /// `tuning: margins`: kp, ki above come from this FOPDT model of override ->
+  /// force and (Am, phi_m) through core/pi_margin_tuning.hpp at load time.
+  bool from_margins = false;
+  core::FopdtModel plant;
+  core::PiMarginSpec spec;
+  core::GainPhaseMargins achieved;  ///< on the design model (plant + half a period)
 };
 
 struct ConstantConfig {

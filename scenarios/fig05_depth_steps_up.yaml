@@ -67,10 +67,17 @@ pi:
   kp_pct_per_n: 0.3
   ki_pct_per_n_s: 2.5
   windup_tolerance_pct: 1.5
+pi_gpm:
+  gain_margin: 3
+  phase_margin_deg: 60
+  step_override_pct: 20
+  step_settle_s: 6
+  step_record_s: 3
 constant:
   override_pct: 100
 fnn:
   tnorm: min
+  membership: gaussian
   error_range_n: 200
   error_rate_range_n_per_s: 3000
   output_gain_pct: 3
@@ -85,10 +92,12 @@ fnn:
     eta_centre: 0.01
     eta_sigma: 0.01
     eta_wf: 0.001
+    eta_w23: 0.01
     weight_wa: 0
     weight_centre: 1
     weight_sigma: 1
     weight_wf: 0
+    weight_w23: 1
     step_fraction: 0.01
     max_step_fraction: 1.5
     eps_ebp: 0.01

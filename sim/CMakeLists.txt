@@ -40,3 +40,4 @@ add_library(cncfnn_can_peer STATIC
 target_include_directories(cncfnn_can_peer PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cncfnn_can_peer PUBLIC cncfnn_hal_socketcan cncfnn_sim)
 cncfnn_set_warnings(cncfnn_can_peer)
+target_sources(cncfnn_sim PRIVATE step_test.cpp)

@@ -12,6 +12,7 @@
 #include "sim/ad_decoder.hpp"
 #include "sim/machine_model.hpp"
 #include "sim/run_metrics.hpp"
+#include "sim/step_test.hpp"
 
 namespace cncfnn::sim {
 
@@ -31,6 +32,8 @@ std::unique_ptr<core::FeedController> make_controller(const Scenario& scenario, 
       return std::make_unique<core::PiFeedController>(scenario.pi);
     case ControllerKind::kConstant:
       return std::make_unique<core::ConstantFeedController>(scenario.constant);
+    case ControllerKind::kPiGpm:  // runs the scenario's step test first
+      return std::make_unique<core::PiFeedController>(tune_gpm_pi(scenario).tuning.config);
   }
   return nullptr;
 }

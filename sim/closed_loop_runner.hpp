@@ -19,6 +19,8 @@
 namespace cncfnn::sim {
 
 /// The controller a scenario names (or `kind`), configured from the scenario.
+/// kPiGpm runs the step test and the margin tuning (sim/step_test.hpp) and
+/// throws std::runtime_error if they fail.
 [[nodiscard]] std::unique_ptr<core::FeedController> make_controller(const Scenario& scenario, ControllerKind kind);
 
 class ClosedLoopRunner {

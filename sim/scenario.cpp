@@ -20,6 +20,8 @@ std::string_view to_string(ControllerKind kind) noexcept {
       return "pi";
     case ControllerKind::kConstant:
       return "constant";
+    case ControllerKind::kPiGpm:
+      return "pi_gpm";
   }
   return "?";
 }

@@ -15,6 +15,7 @@
 #include "core/fnn_feed_controller.hpp"
 #include "core/force_conditioner.hpp"
 #include "core/pi_feed_controller.hpp"
+#include "core/pi_margin_tuning.hpp"
 #include "sim/machine_model.hpp"
 
 namespace cncfnn::sim {
@@ -24,6 +25,7 @@ enum class ControllerKind : std::uint8_t {
   kFuzzy = 1,     ///< the same network, fixed Table 1, no learning
   kPi = 2,        ///< fixed-gain PI
   kConstant = 3,  ///< programmed feed, no control
+  kPiGpm = 4,     ///< PI tuned from (Am, phi_m) on a FOPDT model from a step test (sim/step_test.hpp)
 };
 
 [[nodiscard]] std::string_view to_string(ControllerKind kind) noexcept;
@@ -45,6 +47,14 @@ struct ControlSettings {
   double trace_period_s = 0.008;       ///< CSV row period
 };
 
+/// The `pi_gpm` baseline: step test on the scenario's cut, then Lee-Teng margins.
+struct PiGpmSettings {
+  core::PiMarginSpec spec;         ///< Am, phi_m (defaults 3, 60 deg: core/pi_margin_tuning.hpp)
+  double step_override_pct = 20.0; ///< step from the CNC's initial override by this much
+  double step_settle_s = 6.0;      ///< cutting before the step: entry of a 20 mm tool at 2.3 mm/s takes ~4 s
+  double step_record_s = 3.0;      ///< response recorded after the step
+};
+
 struct Scenario {
   std::string name = "paper-default";
   std::string description = "Zhou et al. 2002 set-up";
@@ -53,6 +63,7 @@ struct Scenario {
   MachineConfig machine;
   ControlSettings control;
   core::PiFeedControllerConfig pi;
+  PiGpmSettings pi_gpm;
   core::ConstantFeedControllerConfig constant;
   core::FnnFeedControllerConfig fnn;
 };

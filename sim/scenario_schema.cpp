@@ -96,7 +96,7 @@ namespace {
 
 void visit_control(ScenarioVisitor& v, ControlSettings& c) {
   v.begin("control");
-  choice(v, "controller", c.controller, {"fnn", "fuzzy", "pi", "constant"});
+  choice(v, "controller", c.controller, {"fnn", "fuzzy", "pi", "constant", "pi_gpm"});
   v.number("reference_force_n", c.reference_force_n, Range::closed(1.0, 20000.0), 1.0);
   v.number("loop_period_ms", c.loop_period_s, Range::closed(0.1, 10.0), kMs);
   v.number("controller_period_ms", c.controller_period_s, Range::closed(0.1, 100.0), kMs);
@@ -115,6 +115,7 @@ void visit_control(ScenarioVisitor& v, ControlSettings& c) {
 void visit_fnn(ScenarioVisitor& v, core::FnnFeedControllerConfig& f) {
   v.begin("fnn");
   choice(v, "tnorm", f.tnorm, {"min", "product"});
+  choice(v, "membership", f.membership, {"gaussian", "fnn5"});  // fnn5: 9 components (kFnn5Components)
   v.number("error_range_n", f.error_range_n, Range::open_closed(0.0, 1e6), 1.0);
   v.number("error_rate_range_n_per_s", f.error_rate_range_n_per_s, Range::open_closed(0.0, 1e9), 1.0);
   v.number("output_gain_pct", f.output_gain_pct, Range::open_closed(0.0, 100.0), 1.0);
@@ -130,10 +131,12 @@ void visit_fnn(ScenarioVisitor& v, core::FnnFeedControllerConfig& f) {
   v.number("eta_centre", l.eta_centre, Range::closed(0.0, 10.0), 1.0);
   v.number("eta_sigma", l.eta_sigma, Range::closed(0.0, 10.0), 1.0);
   v.number("eta_wf", l.eta_wf, Range::closed(0.0, 10.0), 1.0);
+  v.number("eta_w23", l.eta_w23, Range::closed(0.0, 10.0), 1.0);
   v.number("weight_wa", l.weight_wa, Range::closed(0.0, 100.0), 1.0);
   v.number("weight_centre", l.weight_centre, Range::closed(0.0, 100.0), 1.0);
   v.number("weight_sigma", l.weight_sigma, Range::closed(0.0, 100.0), 1.0);
   v.number("weight_wf", l.weight_wf, Range::closed(0.0, 100.0), 1.0);
+  v.number("weight_w23", l.weight_w23, Range::closed(0.0, 100.0), 1.0);
   v.number("step_fraction", l.step_fraction, Range::open_closed(0.0, 2.0), 1.0);
   v.number("max_step_fraction", l.max_step_fraction, Range::open(0.0, 2.0), 1.0);
   v.number("eps_ebp", l.eps_ebp, Range::open_closed(0.0, 1e6), 1.0);
@@ -168,6 +171,13 @@ void visit_scenario(ScenarioVisitor& v, Scenario& s) {
   v.number("kp_pct_per_n", s.pi.kp_pct_per_n, Range::closed(0.0, 100.0), 1.0);
   v.number("ki_pct_per_n_s", s.pi.ki_pct_per_n_s, Range::closed(0.0, 1000.0), 1.0);
   v.number("windup_tolerance_pct", s.pi.windup_tolerance_pct, Range::open_closed(0.0, 100.0), 1.0);
+  v.end();
+  v.begin("pi_gpm");
+  v.number("gain_margin", s.pi_gpm.spec.gain_margin, Range::open_closed(1.0, 20.0), 1.0);
+  v.number("phase_margin_deg", s.pi_gpm.spec.phase_margin_deg, Range::open(0.0, 90.0), 1.0);
+  v.number("step_override_pct", s.pi_gpm.step_override_pct, Range::closed(1.0, 150.0), 1.0);
+  v.number("step_settle_s", s.pi_gpm.step_settle_s, Range::open_closed(0.0, 600.0), 1.0);
+  v.number("step_record_s", s.pi_gpm.step_record_s, Range::open_closed(0.0, 600.0), 1.0);
   v.end();
   v.begin("constant");
   v.number("override_pct", s.constant.override_pct, Range::closed(0.0, 254.0), 1.0);

@@ -19,6 +19,7 @@
 #include "sim/closed_loop_runner.hpp"
 #include "sim/run_report.hpp"
 #include "sim/scenario.hpp"
+#include "sim/step_test.hpp"
 
 namespace {
 
@@ -26,7 +27,7 @@ using namespace cncfnn;
 
 std::optional<sim::ControllerKind> parse_kind(const std::string& s) {
   for (auto k : {sim::ControllerKind::kFnn, sim::ControllerKind::kFuzzy, sim::ControllerKind::kPi,
-                 sim::ControllerKind::kConstant}) {
+                 sim::ControllerKind::kConstant, sim::ControllerKind::kPiGpm}) {
     if (sim::to_string(k) == s) return k;
   }
   return std::nullopt;
@@ -84,7 +85,7 @@ int main(int argc, char** argv) {
   std::string model_in, model_out;
   CLI::App* run = app.add_subcommand("run", "run scenarios; writes NAME-CONTROLLER.csv and .json");
   run->add_option("scenarios", run_files, "scenario files, run in order")->required()->check(CLI::ExistingFile);
-  run->add_option("--controller", controller_name, "override the scenario's controller (fnn, fuzzy, pi, constant)");
+  run->add_option("--controller", controller_name, "override the scenario's controller (fnn, fuzzy, pi, constant, pi_gpm)");
   run->add_option("--out-dir", out_dir, "directory for traces and summaries");
   run->add_flag("--warm-start", warm_start, "keep one controller across the scenarios (learned model carries over)");
   run->add_flag("--no-trace", no_trace, "skip the CSV trace");
@@ -120,7 +121,7 @@ int main(int argc, char** argv) {
       if (!controller_name.empty()) {
         forced = parse_kind(controller_name);
         if (!forced) {
-          std::cerr << "--controller " << controller_name << ": must be one of {fnn, fuzzy, pi, constant}\n";
+          std::cerr << "--controller " << controller_name << ": must be one of {fnn, fuzzy, pi, constant, pi_gpm}\n";
           return 2;
         }
       }
@@ -154,8 +155,20 @@ int main(int argc, char** argv) {
       const sim::Scenario s = sim::load_scenario(compare_file, materials);
       std::vector<sim::RunSummary> runs;
       for (auto k : {sim::ControllerKind::kFnn, sim::ControllerKind::kFuzzy, sim::ControllerKind::kPi,
-                     sim::ControllerKind::kConstant}) {
-        auto controller = sim::make_controller(s, k);
+                     sim::ControllerKind::kPiGpm, sim::ControllerKind::kConstant}) {
+        std::unique_ptr<core::FeedController> controller;
+        if (k == sim::ControllerKind::kPiGpm) {  // print what the step test found
+          try {
+            const sim::GpmPiTuning t = sim::tune_gpm_pi(s);
+            std::cout << sim::describe(t, s.pi_gpm);
+            controller = std::make_unique<core::PiFeedController>(t.tuning.config);
+          } catch (const std::runtime_error& e) {  // e.g. a cut too short for the step test
+            std::cerr << "pi_gpm: skipped: " << e.what() << '\n';
+            continue;
+          }
+        } else {
+          controller = sim::make_controller(s, k);
+        }
         runs.push_back(run_one(s, *controller, out_dir, !no_trace));
       }
       std::cout << sim::comparison_table(runs);

@@ -16,3 +16,4 @@ cncfnn_add_test(test_consequent_membership SOURCES consequent_membership_test.cp
 cncfnn_add_test(test_robust_neuro_fuzzy_controller SOURCES robust_neuro_fuzzy_controller_test.cpp ${PROJECT_SOURCE_DIR}/tests/support/allocation_counter.cpp LIBS cncfnn_core)
 cncfnn_add_test(test_fopdt_identification SOURCES fopdt_identification_test.cpp LIBS cncfnn_core)
 cncfnn_add_test(test_lee_teng_allocation SOURCES lee_teng_allocation_test.cpp ${PROJECT_SOURCE_DIR}/tests/support/allocation_counter.cpp LIBS cncfnn_core)
+cncfnn_add_test(test_pi_margin_tuning SOURCES pi_margin_tuning_test.cpp LIBS cncfnn_core)

@@ -2,11 +2,15 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <string>
 
 #include "config/config_error.hpp"
+#include "core/fnn_model_text.hpp"
 
 namespace cncfnn::daemon {
 namespace {
@@ -110,8 +114,81 @@ INSTANTIATE_TEST_SUITE_P(
                 "rt.required_x: unknown key"},
         BadCase{"can_id_twice", "override_id: 288", "override_id: 272",
                 "hal.can.override_id = 272: CAN ID used twice"},
-        BadCase{"duplicate_key", "  priority: 80", "  priority: 80\n  priority: 81", "duplicate key"}),
+        BadCase{"duplicate_key", "  priority: 80", "  priority: 80\n  priority: 81", "duplicate key"},
+        BadCase{"bad_membership", "membership: gaussian", "membership: triangle",
+                "controller.fnn.membership = triangle: must be one of {gaussian, fnn5}"},
+        BadCase{"bad_pi_tuning", "tuning: fixed", "tuning: auto",
+                "controller.pi.tuning = auto: must be one of {fixed, margins}"},
+        BadCase{"margins_without_model", "tuning: fixed", "tuning: margins",
+                "controller.pi.plant_gain_n_per_pct: missing required key"},
+        BadCase{"fixed_gains_with_margins",
+                "tuning: fixed", "tuning: margins\n    plant_gain_n_per_pct: 2.5\n    plant_time_constant_s: 0.1\n"
+                "    plant_dead_time_s: 0.03\n    gain_margin: 3\n    phase_margin_deg: 60",
+                "controller.pi.kp_pct_per_n: unknown key"},
+        BadCase{"unreachable_margins",
+                "tuning: fixed", "tuning: margins\n    plant_gain_n_per_pct: 2.5\n    plant_time_constant_s: 0.1\n"
+                "    plant_dead_time_s: 0.03\n    gain_margin: 20\n    phase_margin_deg: 10",
+                "no stable PI controller gives Am = 20, phi_m = 10 deg"}),
     [](const auto& info) { return std::string(info.param.name); });
+
+TEST(DaemonConfig, Fnn5MembershipIsPassedToTheController) {
+  const DaemonConfig c = load_daemon_config_from_string(
+      replace_once(shipped_config(), "membership: gaussian", "membership: fnn5"), "cncfnnd.yaml");
+  EXPECT_EQ(c.controller.fnn.membership, core::MembershipKind::kFnn5);
+  EXPECT_DOUBLE_EQ(c.controller.fnn.learning_config.eta_w23, 0.01);
+  const core::FnnFeedController ctl(c.controller.fnn);
+  EXPECT_EQ(ctl.model().shape.membership, core::MembershipKind::kFnn5);
+  EXPECT_EQ(ctl.model().params.w23.rows(), 14);
+}
+
+// The daemon's persistence path for an FNN5 model: learn (w23 moves), save as
+// model text, warm-start a controller built from the same config. The w23 rows
+// come back exactly; the output agrees to the drift of the round-robin extrema
+// refresh (a loaded network re-locates every term's extrema, docs/lee-teng.md).
+TEST(DaemonConfig, Fnn5ModelSavedAndWarmStartedKeepsTheTrainedComponentWeights) {
+  const DaemonConfig c = load_daemon_config_from_string(
+      replace_once(shipped_config(), "membership: gaussian", "membership: fnn5"), "cncfnnd.yaml");
+  core::FnnFeedController a(c.controller.fnn);
+  const Eigen::MatrixXd start = a.model().params.w23;
+  double force = 0.0, ov = 100.0;
+  for (int k = 0; k < 3000; ++k) {
+    force += 0.3 * (7.5 * ov * (k % 1000 < 500 ? 1.0 : 1.3) - force);
+    ov = a.step({force, 750.0, ov, 0.008, true}).override_pct;
+  }
+  const core::FnnModel saved = a.model();
+  ASSERT_GT((saved.params.w23 - start).cwiseAbs().maxCoeff(), 0.0) << "w23 did not learn";
+  const core::FnnModel loaded = core::model_from_text(core::model_to_text(saved), "model.txt");
+  EXPECT_EQ(loaded.params.w23, saved.params.w23);
+  core::FnnFeedController b(c.controller.fnn);
+  b.load_model(loaded);
+  core::FnnNetwork trained = a.network();
+  core::FnnNetwork warm = b.network();
+  double worst = 0.0;
+  for (double e = -6.0; e <= 6.0; e += 0.25) {
+    for (double ec = -6.0; ec <= 6.0; ec += 0.25) {
+      const Eigen::Vector2d x(e, ec);
+      worst = std::max(worst, std::abs(trained.forward(x)(0) - warm.forward(x)(0)));
+    }
+  }
+  std::printf("FNN5 warm start: largest output difference %.3g (universe units)\n", worst);
+  EXPECT_LT(worst, 1e-3) << "network outputs (universe units) differ after the round trip";
+}
+
+TEST(DaemonConfig, PiGainsFromAPlantModelAndMarginsInsteadOfFixedGains) {
+  std::string text = replace_once(shipped_config(), "tuning: fixed", "tuning: margins\n    plant_gain_n_per_pct: 2.5\n"
+                                  "    plant_time_constant_s: 0.1\n    plant_dead_time_s: 0.03\n    gain_margin: 3\n"
+                                  "    phase_margin_deg: 60");
+  text = replace_once(text, "    kp_pct_per_n: 0.01\n    ki_pct_per_n_s: 0.5\n", "");
+  const DaemonConfig c = load_daemon_config_from_string(text, "cncfnnd.yaml");
+  const PiConfig& pi = c.controller.pi;
+  ASSERT_TRUE(pi.from_margins);
+  const core::PiMarginTuning t =
+      core::tune_pi_from_margins({2.5, 0.1, 0.03}, {3.0, 60.0}, 1e-6 * static_cast<double>(c.controller.period_us), {});
+  EXPECT_DOUBLE_EQ(pi.kp_pct_per_n, t.config.kp_pct_per_n);
+  EXPECT_DOUBLE_EQ(pi.ki_pct_per_n_s, t.config.ki_pct_per_n_s);
+  EXPECT_NEAR(pi.achieved.gain_margin, 3.0, 0.03);
+  EXPECT_NEAR(pi.achieved.phase_margin_rad * 180.0 / 3.141592653589793, 60.0, 0.6);
+}
 
 TEST(DaemonConfig, EveryProblemIsReportedAtOnce) {
   std::string text = shipped_config();

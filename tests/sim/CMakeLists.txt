@@ -11,3 +11,5 @@ cncfnn_add_test(test_two_link_robot SOURCES two_link_robot_test.cpp LIBS cncfnn_
 cncfnn_add_test(test_robot_tracking_experiment SOURCES robot_tracking_experiment_test.cpp LIBS cncfnn_sim_robot_experiment)
 add_test(NAME cncfnn_sim_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:cncfnn-sim>)
 set_tests_properties(cncfnn_sim_cli PROPERTIES LABELS unit)
+cncfnn_add_test(test_sim_pi_gpm SOURCES pi_gpm_test.cpp LIBS cncfnn_sim)
+target_compile_definitions(test_sim_pi_gpm PRIVATE CNCFNN_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")

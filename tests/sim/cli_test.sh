@@ -29,7 +29,10 @@ grep -q '"completed": true' "$dir/short-pi.json" || { echo "run: path not comple
 # Not a terminal: no progress bar characters on stdout.
 if grep -q '\[#' "$dir/out.json"; then echo "run: progress bar written to a non-terminal"; exit 1; fi
 
-"$sim" compare "$dir/short.yaml" --no-trace --out-dir "$dir" --markdown "$dir/table.md" > "$dir/table.txt"
+"$sim" compare "$dir/short.yaml" --no-trace --out-dir "$dir" --markdown "$dir/table.md" > "$dir/table.txt" 2> "$dir/compare-err.txt"
+# 5 mm of cut is too short for pi_gpm's step test: the column is skipped, with the reason.
+grep -q "pi_gpm: skipped: step test on scenario 'short'" "$dir/compare-err.txt" ||
+  { echo "compare: pi_gpm not reported as skipped"; cat "$dir/compare-err.txt"; exit 1; }
 grep -q '^| scenario `short` | fnn | fuzzy | pi | constant |$' "$dir/table.md" || { echo "compare: bad Markdown"; cat "$dir/table.md"; exit 1; }
 grep -q 'machining time' "$dir/table.txt" || { echo "compare: no table"; exit 1; }
 echo "cli ok"

@@ -115,7 +115,8 @@ TEST(ClosedLoopRunner, EveryControllerStaysBoundedOnEveryBundledScenario) {
     if (f.path().extension() != ".yaml") continue;
     Scenario s = load_scenario(f.path().string());
     s.machine.axial_disks = 12;  // coarser, for test time
-    for (auto kind : {ControllerKind::kFnn, ControllerKind::kFuzzy, ControllerKind::kPi, ControllerKind::kConstant}) {
+    for (auto kind : {ControllerKind::kFnn, ControllerKind::kFuzzy, ControllerKind::kPi, ControllerKind::kConstant,
+                      ControllerKind::kPiGpm}) {
       auto controller = make_controller(s, kind);
       ClosedLoopRunner runner(s, *controller);
       const RunSummary r = runner.run();

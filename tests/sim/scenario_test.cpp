@@ -82,7 +82,7 @@ TEST(Scenario, BadNamesAreRejectedWithTheAllowedSet) {
   std::string yaml = with(default_yaml(), "controller", "fzzy");
   yaml = with(yaml, "material", "Inconel");
   const std::string e = error_of(yaml);
-  EXPECT_NE(e.find("control.controller = fzzy: must be one of {fnn, fuzzy, pi, constant}"), std::string::npos) << e;
+  EXPECT_NE(e.find("control.controller = fzzy: must be one of {fnn, fuzzy, pi, constant, pi_gpm}"), std::string::npos) << e;
   EXPECT_NE(e.find("workpiece.material = Inconel: must be one of {Ti6Al4V, Al7075, AISI1045}"), std::string::npos) << e;
   EXPECT_NE(e.find("2 problems"), std::string::npos) << e;
 }
@@ -96,6 +96,31 @@ TEST(Scenario, OverlappingSegmentsAndCrossFieldProblemsAreReported) {
             std::string::npos)
       << e;
   EXPECT_NE(e.find("control.max_override_pct = 250: must be >= min_override_pct (252)"), std::string::npos) << e;
+}
+
+TEST(Scenario, MembershipKeySelectsFnn5TermsAndABadValueNamesKeyValueSetAndLine) {
+  const Scenario s = parse_scenario(with(default_yaml(), "membership", "fnn5"), "s.yaml");
+  EXPECT_EQ(s.fnn.membership, core::MembershipKind::kFnn5);
+  EXPECT_EQ(parse_scenario(default_yaml(), "s.yaml").fnn.membership, core::MembershipKind::kGaussian);
+  const std::string yaml = with(default_yaml(), "membership", "triangle");
+  const int line = line_of(yaml, "membership: triangle");
+  const std::string e = error_of(yaml);
+  EXPECT_NE(e.find("s.yaml:" + std::to_string(line) + ":"), std::string::npos) << e;
+  EXPECT_NE(e.find("fnn.membership = triangle: must be one of {gaussian, fnn5}"), std::string::npos) << e;
+}
+
+TEST(Scenario, PiGpmSectionIsReadAndOutOfRangeMarginsAreRejected) {
+  std::string yaml = with(default_yaml(), "gain_margin", "2.5");
+  yaml = with(yaml, "controller", "pi_gpm");
+  const Scenario s = parse_scenario(yaml, "s.yaml");
+  EXPECT_EQ(s.control.controller, ControllerKind::kPiGpm);
+  EXPECT_DOUBLE_EQ(s.pi_gpm.spec.gain_margin, 2.5);
+  EXPECT_DOUBLE_EQ(s.pi_gpm.spec.phase_margin_deg, 60.0);
+  yaml = with(default_yaml(), "gain_margin", "1");
+  yaml = with(yaml, "phase_margin_deg", "90");
+  const std::string e = error_of(yaml);
+  EXPECT_NE(e.find("pi_gpm.gain_margin = 1: must be in (1, 20]"), std::string::npos) << e;
+  EXPECT_NE(e.find("pi_gpm.phase_margin_deg = 90: must be in (0, 90)"), std::string::npos) << e;
 }
 
 TEST(Scenario, DuplicateKeyIsRejected) {
