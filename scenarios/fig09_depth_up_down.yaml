@@ -72,8 +72,8 @@ pi_gpm:
   gain_margin: 3
   phase_margin_deg: 60
   step_override_pct: 20
-  step_settle_s: 6
-  step_record_s: 3
+  step_settle_s: 1.5
+  step_record_s: 1.5
 constant:
   override_pct: 100
 fnn:

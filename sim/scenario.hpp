@@ -51,8 +51,8 @@ struct ControlSettings {
 struct PiGpmSettings {
   core::PiMarginSpec spec;         ///< Am, phi_m (defaults 3, 60 deg: core/pi_margin_tuning.hpp)
   double step_override_pct = 20.0; ///< step from the CNC's initial override by this much
-  double step_settle_s = 6.0;      ///< cutting before the step: entry of a 20 mm tool at 2.3 mm/s takes ~4 s
-  double step_record_s = 3.0;      ///< response recorded after the step
+  double step_settle_s = 1.5;      ///< steady cutting before the step, tool fully inside the segment
+  double step_record_s = 1.5;      ///< response recorded after the step (T ~ 0.1 s on the reference cuts)
 };
 
 struct Scenario {

@@ -26,11 +26,13 @@ struct StepTestRecord {
   std::vector<double> force_n;        ///< conditioned force at those times, minus the pre-step trend
 };
 
-/// Holds the override the CNC applies at cut entry for pi_gpm.step_settle_s of
-/// cutting (long enough for the tool to engage fully: the entry is a force ramp), then steps it by pi_gpm.step_override_pct and records the
-/// conditioned force for pi_gpm.step_record_s. Throws std::runtime_error if
-/// the cut ends (or the run's time limit comes) before the record is complete,
-/// or if the step would leave the supervisor's override range.
+/// Holds the override the CNC applies at the first cut entry, steps it by
+/// pi_gpm.step_override_pct on the first constant-depth segment where the
+/// tool is fully inside (axis half a diameter past the segment start: entries
+/// and depth changes are force ramps) and has cut for pi_gpm.step_settle_s,
+/// and records the conditioned force for pi_gpm.step_record_s. Throws
+/// std::runtime_error if no segment is long enough, the cut ends during the
+/// record, or the step would leave the supervisor's override range.
 [[nodiscard]] StepTestRecord run_step_test(const Scenario& scenario);
 
 struct GpmPiTuning {

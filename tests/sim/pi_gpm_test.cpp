@@ -29,7 +29,7 @@ TEST(PiGpm, StepTestOnFig5GivesAFopdtModelAndGainsMeetingTheMarginsWithinOnePerc
   // Stepped on a steady cut (the entry ramp is over) and recorded within the first segment.
   EXPECT_LT(std::abs(r.trend_n_per_s), 0.002 * r.initial_force_n);
   EXPECT_GT(r.step_x_mm, 0.0);
-  EXPECT_LT(r.step_x_mm, 30.0 - 3.0 * 2.8);
+  EXPECT_LT(r.step_x_mm + s.pi_gpm.step_record_s * 2.8, 30.0 - 7.0);  // footprint clear of x = 30
   // Independent check of the gain: the last second's mean change per % of step.
   double sum = 0.0;
   int n = 0;
