@@ -127,6 +127,38 @@ double Fnn5Membership::raw_second_derivative(double x) const noexcept {
   return sum;
 }
 
+// raw(x) and raw'(x) (or raw' and raw'') from one exp per component; the same
+// arithmetic as raw(), raw_derivative() and raw_second_derivative().
+void Fnn5Membership::raw_and_derivative(double x, double& value, double& slope) const noexcept {
+  const double s = component_sigma();
+  const double inv_s2 = 1.0 / (s * s);
+  double sum = zeta_, dsum = 0.0;
+  for (int k = 0; k < count_; ++k) {
+    const double d = x - component_centre(k);
+    const double g = std::exp(-d * d * inv_s2);
+    const double w = weights_[static_cast<std::size_t>(k)];
+    sum += w * g;
+    dsum += w * (-2.0 * d * inv_s2) * g;
+  }
+  value = sum;
+  slope = dsum;
+}
+
+void Fnn5Membership::derivatives(double x, double& first, double& second) const noexcept {
+  const double s = component_sigma();
+  const double inv_s2 = 1.0 / (s * s);
+  double d1 = 0.0, d2 = 0.0;
+  for (int k = 0; k < count_; ++k) {
+    const double d = x - component_centre(k);
+    const double g = std::exp(-d * d * inv_s2);
+    const double w = weights_[static_cast<std::size_t>(k)];
+    d1 += w * (-2.0 * d * inv_s2) * g;
+    d2 += w * (4.0 * d * d * inv_s2 * inv_s2 - 2.0 * inv_s2) * g;
+  }
+  first = d1;
+  second = d2;
+}
+
 bool Fnn5Membership::clamped(double x, double value) const noexcept {
   const bool outside = x < lower() || x > upper();
   return outside && (value < 0.0 || value > 1.0);
@@ -231,8 +263,8 @@ Fnn5Membership::Extrema Fnn5Membership::extrema(double from, double to) const no
   auto stationary = [&](double a, double b, double x) {
     double fa = raw_derivative(a);
     for (int it = 0; it < 60; ++it) {
-      const double f = raw_derivative(x);
-      const double df = raw_second_derivative(x);
+      double f = 0.0, df = 0.0;
+      derivatives(x, f, df);
       if ((f < 0.0) == (fa < 0.0)) {
         a = x;
         fa = f;
@@ -266,13 +298,14 @@ Fnn5Membership::Extrema Fnn5Membership::extrema(double from, double to) const no
   double d_prev = raw_derivative(lo);
   for (int i = 1; i <= cells; ++i) {
     const double b = lo + step * i;
-    const double d = raw_derivative(b);
+    double v = 0.0, d = 0.0;
+    raw_and_derivative(b, v, d);
     if ((d_prev < 0.0) != (d < 0.0)) {
       const double a = b - step;
       const double x = stationary(a, b, 0.5 * (a + b));
       consider(x, raw(x));
     }
-    consider(b, raw(b));
+    consider(b, v);
     d_prev = d;
   }
   return e;

@@ -146,6 +146,8 @@ class Fnn5Membership {
   void locate_extrema(double from, double to) noexcept;
   [[nodiscard]] double raw_derivative(double x) const noexcept;
   [[nodiscard]] double raw_second_derivative(double x) const noexcept;
+  void raw_and_derivative(double x, double& value, double& slope) const noexcept;
+  void derivatives(double x, double& first, double& second) const noexcept;
 
   double centre_ = 0.0;
   double sigma_ = 1.0;
