@@ -17,3 +17,5 @@ cncfnn_add_test(test_sim_coupled_experiment SOURCES coupled_experiment_test.cpp 
 target_compile_definitions(test_sim_coupled_experiment PRIVATE CNCFNN_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 add_test(NAME cncfnn_sim_coupled_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/coupled_cli_test.sh $<TARGET_FILE:cncfnn-sim> ${PROJECT_SOURCE_DIR}/scenarios/coupled/force_power.yaml)
 set_tests_properties(cncfnn_sim_coupled_cli PROPERTIES LABELS unit)
+cncfnn_add_test(test_sim_pi_gpm SOURCES pi_gpm_test.cpp LIBS cncfnn_sim)
+target_compile_definitions(test_sim_pi_gpm PRIVATE CNCFNN_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
