@@ -60,8 +60,10 @@ DaemonCycle::BlockStats DaemonCycle::condition(const hal::ForceBlock& block, std
                                                    : static_cast<std::int64_t>(config_.loop.period_us) * 1000;
   last_block_ns_ = now_ns;
   const double dt = static_cast<double>(span_ns) * kNsToS / static_cast<double>(block.count);
-  st.raw_min_n = std::numeric_limits<double>::infinity();
-  st.raw_max_n = -std::numeric_limits<double>::infinity();
+  // The spread includes the previous block's newest sample: a block of one
+  // sample (1 kHz CAN force frames at a 1 ms loop) must not read as flat.
+  st.raw_min_n = std::isfinite(prev_raw_newest_n_) ? prev_raw_newest_n_ : std::numeric_limits<double>::infinity();
+  st.raw_max_n = std::isfinite(prev_raw_newest_n_) ? prev_raw_newest_n_ : -std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < block.count; ++i) {
     const hal::ForceSample& s = block.samples[i];
     const double r = std::hypot(s.fx_n, s.fy_n);  // NaN stays NaN: the supervisor sees it
@@ -75,6 +77,7 @@ DaemonCycle::BlockStats DaemonCycle::condition(const hal::ForceBlock& block, std
     st.raw_min_n = st.raw_newest_n;
     st.raw_max_n = st.raw_newest_n;
   }
+  prev_raw_newest_n_ = st.raw_newest_n;
   return st;
 }
 
@@ -172,8 +175,14 @@ bool DaemonCycle::run_cycle(const CycleContext& ctx) noexcept {
     in.tooth_peak_valid = true;
     in.tooth_peak_n = tooth_peaks_.peak_n();
   }
-  // Without a valid CNC state nothing may be assumed to run.
-  in.cycle_running = cnc_status == hal::Status::kOk && cnc_state_.cycle_running;
+  // A CNC link that is stale or reports bad frames (socketcan) is a fault like
+  // a bad sensor: hold, ramp down, feed hold; never raise on a state we cannot
+  // see. Meanwhile the last reported state stands (not "idle", whose FIDL
+  // could raise the override).
+  if (cnc_status == hal::Status::kStale || cnc_status == hal::Status::kFault) {
+    in.sensor_causes |= core::kSensorCauseOther;
+  }
+  in.cycle_running = cnc_status != hal::Status::kNotActive && cnc_state_.cycle_running;
   in.applied_override_pct = static_cast<double>(cnc_state_.applied_override_pct);
   if (!in.fresh && !in.cycle_running) in.sensor_causes &= ~core::kSensorCauseStale;
 

@@ -8,6 +8,7 @@
 // no lock, does no I/O and does not throw.
 
 #include <cstdint>
+#include <limits>
 
 #include "core/feed_controller.hpp"
 #include "core/fnn_feed_controller.hpp"
@@ -76,6 +77,7 @@ class DaemonCycle final : public RtCycle {
   hal::CncState cnc_state_{};
   core::FeedControlOutput held_out_{};
   std::int64_t last_block_ns_ = -1;
+  double prev_raw_newest_n_ = std::numeric_limits<double>::quiet_NaN();  // last sample of the previous block
   double controller_period_s_;
   double controller_due_s_ = 0.0;
   double healthy_s_ = 0.0;

@@ -1,20 +1,14 @@
 #include "hal/socketcan_force_source.hpp"
 
-#include <time.h>
-
 #include <algorithm>
 #include <utility>
+
+#include "hal/monotonic_clock.hpp"
 
 namespace cncfnn::hal {
 namespace {
 
 constexpr std::int64_t kNsPerUs = 1000;
-
-std::int64_t monotonic_ns() noexcept {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
-}
 
 }  // namespace
 

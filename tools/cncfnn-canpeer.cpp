@@ -22,23 +22,19 @@
 #include <string>
 #include <vector>
 
+#include "hal/monotonic_clock.hpp"
 #include "sim/can_bus_peer.hpp"
 #include "sim/scenario.hpp"
 
 namespace {
 
+using cncfnn::hal::monotonic_ns;
 using cncfnn::sim::FaultWindow;
 using cncfnn::sim::PeerFault;
 using cncfnn::sim::PeerNode;
 
 std::atomic<bool> g_stop{false};
 void on_signal(int) { g_stop = true; }
-
-std::int64_t monotonic_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
-}
 
 // "KIND,key=value,..." -> FaultWindow; throws with the offending text.
 FaultWindow parse_fault(const std::string& spec) {
