@@ -25,10 +25,13 @@ std::int64_t to_ns(double s) { return static_cast<std::int64_t>(std::llround(s *
 
 // ----------------------------------------------------------- ProfilePlant
 ProfilePlant::ProfilePlant(const Params& p)
-    : p_(p), dead_time_(static_cast<std::size_t>(std::max(1.0, std::round(p.drive_dead_time_s * 1000.0))), 0.0) {
+    : p_(p),
+      dead_time_(static_cast<std::size_t>(std::max(1.0, std::round(p.drive_dead_time_s * 1000.0))), 0.0),
+      rng_(p.seed) {
   if (!(p.pmc_scan_s > 0.0) || !(p.drive_time_constant_s > 0.0) || !(p.drive_dead_time_s >= 0.0)) {
     throw std::invalid_argument("ProfilePlant: pmc_scan_s and drive_time_constant_s must be > 0, dead time >= 0");
   }
+  if (!(p.noise_n >= 0.0)) throw std::invalid_argument("ProfilePlant: noise_n must be >= 0");
 }
 
 void ProfilePlant::command(int override_pct, bool feed_hold) noexcept {
@@ -51,6 +54,7 @@ void ProfilePlant::advance_to(std::int64_t t_ns) noexcept {
     dead_index_ = (dead_index_ + 1) % dead_time_.size();
     const double alpha = 1.0 - std::exp(-0.001 / p_.drive_time_constant_s);
     feed_ += alpha * (delayed - feed_);
+    if (p_.noise_n > 0.0) noise_x_n_ = p_.noise_n * noise_(rng_);
   }
 }
 
@@ -62,6 +66,7 @@ void ProfilePlant::force_n(double& fx, double& fy, double& fz) const noexcept {
   fx = mean * ripple;
   fy = 0.5 * fx;
   fz = 0.3 * fx;
+  fx += noise_x_n_;
 }
 
 // ----------------------------------------------------------- MachinePlant

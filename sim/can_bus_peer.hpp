@@ -92,6 +92,8 @@ class ProfilePlant final : public PeerPlant {
     double pmc_scan_s = 0.008;
     double drive_dead_time_s = 0.020;
     double drive_time_constant_s = 0.100;
+    double noise_n = 0.0;  ///< rms of white measurement noise on Fx (amplifier noise; 0 = none)
+    std::uint64_t seed = 1;
   };
   explicit ProfilePlant(const Params& p);
   void advance_to(std::int64_t t_ns) noexcept override;
@@ -114,6 +116,9 @@ class ProfilePlant final : public PeerPlant {
   double feed_ = 0.0;
   std::vector<double> dead_time_;  // commanded feed per ms, ring
   std::size_t dead_index_ = 0;
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> noise_{0.0, 1.0};
+  double noise_x_n_ = 0.0;  // this millisecond's noise
 };
 
 enum class PeerFault : std::uint8_t {

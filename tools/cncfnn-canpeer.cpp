@@ -135,6 +135,7 @@ int main(int argc, char** argv) {
   app.add_option("--depth-step-end", plant_params.depth_step_end_s, "s")->capture_default_str();
   app.add_option("--depth-step-factor", plant_params.depth_step_factor, "force factor in the step")->capture_default_str();
   app.add_option("--tooth-hz", plant_params.tooth_frequency_hz, "tooth-passing frequency, Hz")->capture_default_str();
+  app.add_option("--noise", plant_params.noise_n, "profile plant: rms measurement noise on Fx, N")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   path_start_given = start_opt->count() > 0;
 
@@ -143,6 +144,7 @@ int main(int argc, char** argv) {
     for (const auto& s : fault_specs) faults.push_back(parse_fault(s));
     std::unique_ptr<cncfnn::sim::PeerPlant> plant;
     if (plant_kind == "profile") {
+      plant_params.seed = config.seed;
       plant = std::make_unique<cncfnn::sim::ProfilePlant>(plant_params);
     } else {
       cncfnn::sim::Scenario scenario =

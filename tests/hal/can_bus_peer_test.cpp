@@ -144,5 +144,27 @@ TEST(CanPeer, BadBusConfigIsRejectedByTheSameValidation) {
   EXPECT_THROW(CanBusPeer(c, plant, {}), std::invalid_argument);
 }
 
+TEST(CanPeerPlant, MeasurementNoiseHasTheConfiguredRmsAndIsOffByDefault) {
+  // Feed hold from the start: the feed stays 0, so Fx is the noise alone.
+  for (const double rms : {0.0, 2.0}) {
+    ProfilePlant::Params p;
+    p.noise_n = rms;
+    ProfilePlant plant(p);
+    plant.command(100, true);
+    double sum2 = 0.0;
+    const int n = 20000;
+    for (int i = 1; i <= n; ++i) {
+      plant.advance_to(static_cast<std::int64_t>(i) * kMs);
+      double fx = 0, fy = 0, fz = 0;
+      plant.force_n(fx, fy, fz);
+      sum2 += fx * fx;
+    }
+    EXPECT_NEAR(std::sqrt(sum2 / n), rms, 0.05 * rms + 1e-12);
+  }
+  ProfilePlant::Params bad;
+  bad.noise_n = -1.0;
+  EXPECT_THROW(ProfilePlant{bad}, std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace cncfnn::sim
