@@ -248,7 +248,6 @@ void CanBusPeer::step(std::int64_t t_ns) noexcept {
   if (last_step_ns_ >= 0) stats_.max_step_gap_ns = std::max(stats_.max_step_gap_ns, t_ns - last_step_ns_);
   last_step_ns_ = t_ns;
   receive_commands(t_ns);
-  plant_.advance_to(t_ns);
   flush_delayed(t_ns);
   const FaultWindow* dyn_fault = active_fault(PeerNode::kDynamometer, t_ns);
   const FaultWindow* gw_fault = active_fault(PeerNode::kGateway, t_ns);
@@ -264,6 +263,10 @@ void CanBusPeer::step(std::int64_t t_ns) noexcept {
     force_index_ = due - kMaxForceBurst;
   }
   for (; force_index_ < due; ++force_index_) {
+    // Each sample at its own time: with steps longer than the sample period
+    // (or after a stall) the samples of one step differ.
+    plant_.advance_to(std::min(t_ns, static_cast<std::int64_t>(static_cast<double>(force_index_ + 1) * kNsPerS /
+                                                               config_.force_rate_hz)));
     can::ForcePayload p;
     plant_.force_n(p.fx_n, p.fy_n, p.fz_n);
     p.amplifier_overload = plant_.overload();
@@ -272,6 +275,7 @@ void CanBusPeer::step(std::int64_t t_ns) noexcept {
     ++stats_.force_sent;
     if (!dyn_frozen) force_counter_ = can::next_counter(force_counter_);
   }
+  plant_.advance_to(t_ns);
   if (t_ns >= next_status_ns_) {
     next_status_ns_ = std::max(next_status_ns_ + to_ns(config_.status_period_s), t_ns);
     can::StatusPayload s;

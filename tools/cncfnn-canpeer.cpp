@@ -115,6 +115,10 @@ int main(int argc, char** argv) {
   app.add_option("--status-period", config.status_period_s, "s between CNC status frames")->capture_default_str();
   app.add_option("--seed", config.seed, "random seed (drop fault, babble)")->capture_default_str();
   app.add_option("--fault", fault_specs, "KIND,start=S,duration=S[,node=dynamometer|gateway][,share=][,delay=][,id=][,rate=]");
+  int step_us = 1000;
+  app.add_option("--step-us", step_us, "step period in us (force frames still go out at --force-rate)")
+      ->check(CLI::Range(100, 10000))
+      ->capture_default_str();
   app.add_option("--rt-priority", rt_priority, "SCHED_FIFO priority (0 = normal scheduling)")->capture_default_str();
   app.add_option("--start-at-ns", start_at_ns,
                  "CLOCK_MONOTONIC time (ns) that is t = 0 of the fault schedule (default: now); lets a test share the clock");
@@ -178,7 +182,7 @@ int main(int argc, char** argv) {
       const std::int64_t t = monotonic_ns() - start;
       if (duration_s > 0.0 && t >= static_cast<std::int64_t>(duration_s * 1e9)) break;
       peer.step(t);
-      next.tv_nsec += 1000000;
+      next.tv_nsec += static_cast<long>(step_us) * 1000;
       if (next.tv_nsec >= 1000000000) {
         next.tv_nsec -= 1000000000;
         ++next.tv_sec;

@@ -40,3 +40,16 @@ set_tests_properties(hil.runner_host_mode PROPERTIES LABELS hil TIMEOUT 300
                      PASS_REGULAR_EXPRESSION "mode=host .*finished rc=5 in.*mode=vm.*finished rc=5 in"
                      RESOURCE_LOCK cncfnn_hil_vm
                      SKIP_REGULAR_EXPRESSION "SKIPPED because CNCFNN_HIL_SKIP=1")
+
+# cncfnnd itself over vcan0 against the bus peer, observed over LCM: cansend
+# frames reach it, candump sees its commands, it regulates, and every fault
+# kind is detected, reacted to safely, published and recovered from.
+add_executable(hil_daemon_canpeer daemon_canpeer_test.cpp)
+target_link_libraries(hil_daemon_canpeer PRIVATE cncfnn_hal_socketcan cncfnn_core cncfnn_lcmtypes Threads::Threads
+                      GTest::gtest_main)
+target_include_directories(hil_daemon_canpeer PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(hil_daemon_canpeer PRIVATE CNCFNN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           CNCFNND_PATH="$<TARGET_FILE:cncfnnd>" CNCFNN_CANPEER_PATH="$<TARGET_FILE:cncfnn-canpeer>")
+add_dependencies(hil_daemon_canpeer cncfnnd cncfnn-canpeer)
+cncfnn_set_warnings(hil_daemon_canpeer)
+cncfnn_add_hil_test(hil.daemon $<TARGET_FILE:hil_daemon_canpeer>)

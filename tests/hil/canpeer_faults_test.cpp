@@ -4,14 +4,11 @@
 // detected, the override never rises while the data is bad, and the stream
 // recovers. Prints the measured detection and recovery times (HIL-TIMING).
 //
-// Until the daemon (issue 4) is on main this loop stands in for it; it uses
-// the same HAL objects the daemon will.
+// This tests the HAL objects in a loop of its own; cncfnnd itself over the
+// bus is tests/hil/daemon_canpeer_test.cpp.
 
 #include <gtest/gtest.h>
-#include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
-#include <unistd.h>
 #include <time.h>
 
 #include <algorithm>
@@ -23,8 +20,7 @@
 
 #include "hal/socketcan_cnc_interface.hpp"
 #include "hal/socketcan_force_source.hpp"
-
-extern char** environ;
+#include "tests/hil/peer_process.hpp"
 
 namespace cncfnn::hal {
 namespace {
@@ -59,45 +55,8 @@ struct Cycle {
   double fx_n;
 };
 
-struct Peer {
-  pid_t pid = -1;
-  int out_fd = -1;  // the peer's stdout (its counters at exit)
-};
-
-Peer spawn_peer(const std::vector<std::string>& args) {
-  std::vector<char*> argv;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  int fds[2];
-  if (pipe(fds) != 0) return {};
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_adddup2(&actions, fds[1], STDOUT_FILENO);
-  posix_spawn_file_actions_addclose(&actions, fds[0]);
-  Peer p;
-  if (posix_spawn(&p.pid, argv[0], &actions, nullptr, argv.data(), environ) != 0) p.pid = -1;
-  posix_spawn_file_actions_destroy(&actions);
-  close(fds[1]);
-  p.out_fd = fds[0];
-  return p;
-}
-
-// Waits for the peer, echoes its output, returns its exit status and its
-// longest stall (max_step_gap_ms) in `stall_ms`.
-int finish_peer(const Peer& p, double& stall_ms) {
-  std::string out;
-  char buf[512];
-  for (ssize_t n; (n = read(p.out_fd, buf, sizeof buf)) > 0;) out.append(buf, static_cast<std::size_t>(n));
-  close(p.out_fd);
-  int wstatus = 0;
-  waitpid(p.pid, &wstatus, 0);
-  std::printf("%s", out.c_str());
-  stall_ms = -1.0;
-  if (const auto at = out.find("max_step_gap_ms="); at != std::string::npos) {
-    stall_ms = std::stod(out.substr(at + 16));
-  }
-  return wstatus;
-}
+using test::finish_peer;
+using test::spawn_peer;
 
 TEST(CanPeerHil, LoopRegulatesAndEveryInjectedFaultIsDetectedAndRecovered) {
   SocketCanConfig cfg;
@@ -131,7 +90,7 @@ TEST(CanPeerHil, LoopRegulatesAndEveryInjectedFaultIsDetectedAndRecovered) {
     args.push_back("--fault");
     args.push_back(w.spec + ",start=" + std::to_string(w.start_s) + ",duration=" + std::to_string(w.duration_s));
   }
-  const Peer peer = spawn_peer(args);
+  const test::PeerProcess peer = spawn_peer(args);
   ASSERT_GT(peer.pid, 0) << "could not start " << CNCFNN_CANPEER_PATH;
 
   timespec next{};
@@ -292,7 +251,7 @@ TEST(CanPeerHil, MachinePlantFollowsOverrideCommandsOverTheBus) {
   const double total_s = 4.0;
   // The machine model (scenario, materials) takes a while to build in a loaded VM.
   const std::int64_t t0 = now_ns() + 1500 * kMs;
-  const Peer peer = spawn_peer({CNCFNN_CANPEER_PATH, "--plant", "machine", "--path-start-mm", "12", "--ad-scan-rate", "2000",
+  const test::PeerProcess peer = spawn_peer({CNCFNN_CANPEER_PATH, "--plant", "machine", "--path-start-mm", "12", "--ad-scan-rate", "2000",
                                  "--interface", "vcan0", "--duration", std::to_string(total_s), "--start-at-ns",
                                  std::to_string(t0)});
   ASSERT_GT(peer.pid, 0);
