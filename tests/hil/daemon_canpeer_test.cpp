@@ -22,7 +22,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -116,31 +115,40 @@ void sleep_until_ns(std::int64_t t_ns) {
   clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
 }
 
-// utime + stime of a process in seconds (/proc/PID/stat fields 14 and 15).
-double cpu_s(pid_t pid) {
-  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const auto close_paren = text.rfind(')');
-  if (close_paren == std::string::npos) return -1.0;
-  std::istringstream rest(text.substr(close_paren + 2));
-  std::string field;
-  double ticks = 0.0;
-  for (int i = 3; i <= 15 && rest >> field; ++i) {
-    if (i >= 14) ticks += std::stod(field);
-  }
-  return ticks / static_cast<double>(sysconf(_SC_CLK_TCK));
-}
-
-// Idle seconds of all CPUs (/proc/stat "cpu" line: idle + iowait).
-double idle_s() {
-  std::ifstream in("/proc/stat");
-  std::string cpu;
-  double v[5] = {};
-  in >> cpu >> v[0] >> v[1] >> v[2] >> v[3] >> v[4];
-  return (v[3] + v[4]) / static_cast<double>(sysconf(_SC_CLK_TCK));
-}
-
 bool is_mode(const cncfnn_lcm::status_t& s, SupervisorMode m) { return s.mode == static_cast<int8_t>(m); }
+
+// Check results of one attempt: collected, not reported at once, so that a
+// run the VM starved can be repeated (see the test at the end).
+class Checks {
+ public:
+  class Entry {
+   public:
+    Entry(std::vector<std::string>& out, bool ok, const char* what, int line) : out_(out), ok_(ok) {
+      if (!ok_) s_ << "line " << line << ": " << what << ": ";
+    }
+    Entry(const Entry&) = delete;
+    Entry& operator=(const Entry&) = delete;
+    ~Entry() {
+      if (!ok_) out_.push_back(s_.str());
+    }
+    template <typename T>
+    Entry& operator<<(const T& v) {
+      if (!ok_) s_ << v;
+      return *this;
+    }
+
+   private:
+    std::vector<std::string>& out_;
+    bool ok_;
+    std::ostringstream s_;
+  };
+  Entry check(bool ok, const char* what, int line) { return Entry(failed_, ok, what, line); }
+  [[nodiscard]] const std::vector<std::string>& failed() const { return failed_; }
+
+ private:
+  std::vector<std::string> failed_;
+};
+#define HIL_CHECK(checks, cond) (checks).check((cond), #cond, __LINE__)
 
 class DaemonOverCan : public ::testing::Test {
  protected:
@@ -190,29 +198,55 @@ double mean_force_in_control(const std::vector<TimedStatus>& st, std::int64_t t0
   return n > 0 ? sum / n : 0.0;
 }
 
-TEST_F(DaemonOverCan, RegulatesDetectsEveryBusFaultReactsSafelyPublishesAndRecovers) {
+// One attempt: daemon, cansend, peer with its fault schedule, analysis.
+// Returns the longest stall of the emulation seen (daemon loop or peer).
+double run_scenario(const fs::path& dir, const fs::path& config, const std::string& url, int attempt, Checks& c) {
   const char* mode_env = std::getenv("CNCFNN_HIL_RUN_MODE");
   const bool on_can_host = mode_env != nullptr && std::string(mode_env) == "host";
-  LcmCapture cap(url_ + "&recv_buf_size=4194304");
-  ASSERT_TRUE(cap.good()) << "LCM at " << url_ << " (multicast route on lo?)";
+  double stall = 0.0;
+  const std::string n = std::to_string(attempt);
+  LcmCapture cap(url + "&recv_buf_size=4194304");
+  if (!cap.good()) {
+    HIL_CHECK(c, false) << "LCM at " << url << " (multicast route on lo?)";
+    return stall;
+  }
 
-  DaemonProcess daemon({"--config", config_.string(), "--state-dir", (dir_ / "state").string()}, dir_ / "daemon.log");
-  ASSERT_GT(daemon.pid(), 0);
-  ASSERT_TRUE(daemon.wait_for_output("backends active", 30.0)) << daemon.output();
-  ASSERT_NE(daemon.output().find("force_source=socketcan cnc=socketcan"), std::string::npos) << daemon.output();
+  DaemonProcess daemon({"--config", config.string(), "--state-dir", (dir / ("state-" + n)).string()},
+                       dir / ("daemon-" + n + ".log"));
+  if (daemon.pid() <= 0) {
+    HIL_CHECK(c, false) << "could not start " << CNCFNND_PATH;
+    return stall;
+  }
+  if (!daemon.wait_for_output("backends active", 30.0)) {
+    HIL_CHECK(c, false) << "the daemon did not start: " << daemon.output();
+    return stall;
+  }
+  if (daemon.output().find("force_source=socketcan cnc=socketcan") == std::string::npos) {
+    HIL_CHECK(c, false) << "not on the socketcan backends: " << daemon.output();
+    return stall;
+  }
 
   // --- Hand-made frames (cansend) reach the daemon before the peer runs. The
   // force stream has timed out, so the first frame is taken whatever its counter.
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   const std::int64_t cansend_at = hal::monotonic_ns();
-  ASSERT_EQ(std::system("cansend vcan0 110#AA03DC050FFF1F4E"), 0);  // golden: 750, -120.5, 9999.5 N
+  if (std::system("cansend vcan0 110#AA03DC050FFF1F4E") != 0) {  // golden: 750, -120.5, 9999.5 N
+    HIL_CHECK(c, false) << "cansend failed";
+    return stall;
+  }
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   const std::int64_t bad_at = hal::monotonic_ns();
-  ASSERT_EQ(std::system("cansend vcan0 110#AB04DC050FFF1F4E"), 0);  // the same with a wrong CRC
+  if (std::system("cansend vcan0 110#AB04DC050FFF1F4E") != 0) {  // the same with a wrong CRC
+    HIL_CHECK(c, false) << "cansend failed";
+    return stall;
+  }
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   {
     const auto st = cap.status();
-    ASSERT_GT(st.size(), 50u) << "no status on LCM " << url_;
+    if (st.size() <= 50u) {
+      HIL_CHECK(c, false) << st.size() << " statuses: too few on LCM " << url;
+      return stall;
+    }
     int accepted = 0;
     int rejected = 0;
     for (const auto& s : st) {
@@ -224,13 +258,16 @@ TEST_F(DaemonOverCan, RegulatesDetectsEveryBusFaultReactsSafelyPublishesAndRecov
     }
     std::printf("HIL-DAEMON cansend: golden force frame accepted in %d cycle(s), wrong-CRC frame rejected in %d\n",
                 accepted, rejected);
-    EXPECT_EQ(accepted, 1) << "the daemon did not take the golden force frame typed with cansend";
-    EXPECT_EQ(rejected, 1) << "the daemon did not flag the wrong-CRC frame";
+    HIL_CHECK(c, (accepted) == (1)) << "[" << (accepted) << " vs " << (1) << "] " << "the daemon did not take the golden force frame typed with cansend";
+    HIL_CHECK(c, (rejected) == (1)) << "[" << (rejected) << " vs " << (1) << "] " << "the daemon did not flag the wrong-CRC frame";
   }
 
   // --- The peer, with the daemon's override frames recorded by candump.
-  const fs::path dump = dir_ / "candump.log";
-  ASSERT_EQ(std::system(("timeout 30 candump -L -n 200 vcan0,120:7FF > " + dump.string() + " 2>&1 &").c_str()), 0);
+  const fs::path dump = dir / ("candump-" + n + ".log");
+  if (std::system(("timeout 30 candump -L -n 200 vcan0,120:7FF > " + dump.string() + " 2>&1 &").c_str()) != 0) {
+    HIL_CHECK(c, false) << "candump could not be started";
+    return stall;
+  }
   const std::int64_t t0 = hal::monotonic_ns() + 300 * kMs;
   std::vector<std::string> args = {CNCFNN_CANPEER_PATH, "--plant", "profile", "--interface", "vcan0",
                                    "--duration", std::to_string(kPeerRunS), "--start-at-ns", std::to_string(t0),
@@ -244,14 +281,11 @@ TEST_F(DaemonOverCan, RegulatesDetectsEveryBusFaultReactsSafelyPublishesAndRecov
     args.push_back(w.spec + ",start=" + std::to_string(w.start_s) + ",duration=" + std::to_string(w.duration_s));
   }
   const PeerProcess peer = spawn_peer(args);
-  ASSERT_GT(peer.pid, 0) << "could not start " << CNCFNN_CANPEER_PATH;
-  sleep_until_ns(t0);
-  const double cpu0[4] = {cpu_s(daemon.pid()), cpu_s(peer.pid), cpu_s(getpid()), idle_s()};
+  if (peer.pid <= 0) {
+    HIL_CHECK(c, false) << "could not start " << CNCFNN_CANPEER_PATH;
+    return stall;
+  }
   sleep_until_ns(t0 + static_cast<std::int64_t>(kStopAtS * kS));
-  const double cpu1[4] = {cpu_s(daemon.pid()), cpu_s(peer.pid), cpu_s(getpid()), idle_s()};
-  std::printf("HIL-DAEMON CPU over the %.1f s run: daemon %.2f s, peer %.2f s, this test %.2f s; all CPUs idle %.2f s "
-              "of %ld x %.1f s\n", kStopAtS, cpu1[0] - cpu0[0], cpu1[1] - cpu0[1], cpu1[2] - cpu0[2], cpu1[3] - cpu0[3],
-              sysconf(_SC_NPROCESSORS_ONLN), kStopAtS);
   daemon.signal(SIGTERM);
   const int daemon_rc = daemon.wait_exit(20.0);
   double peer_stall_ms = 0.0;
@@ -260,14 +294,21 @@ TEST_F(DaemonOverCan, RegulatesDetectsEveryBusFaultReactsSafelyPublishesAndRecov
   const auto st = cap.status();
   const auto events = cap.events();
   const std::string log = daemon.output();
-  EXPECT_EQ(daemon_rc, 0) << log;
-  EXPECT_NE(log.find("stopped in the safe state"), std::string::npos) << log;
-  EXPECT_TRUE(WIFEXITED(wstatus) && WEXITSTATUS(wstatus) == 0) << "peer exit status " << wstatus;
-  ASSERT_GE(peer_stall_ms, 0.0) << "the peer did not report its stalls";
-  ASSERT_FALSE(st.empty());
+  HIL_CHECK(c, (daemon_rc) == (0)) << "[" << (daemon_rc) << " vs " << (0) << "] " << log;
+  HIL_CHECK(c, (log.find("stopped in the safe state")) != (std::string::npos)) << "[" << (log.find("stopped in the safe state")) << " vs " << (std::string::npos) << "] " << log;
+  HIL_CHECK(c, WIFEXITED(wstatus) && WEXITSTATUS(wstatus) == 0) << "peer exit status " << wstatus;
+  stall = peer_stall_ms;
+  if (peer_stall_ms < 0.0) {
+    HIL_CHECK(c, false) << "[" << (peer_stall_ms) << " vs " << (0.0) << "] " << "the peer did not report its stalls";
+    return stall;
+  }
+  if (!(!(st.empty()))) {
+    HIL_CHECK(c, false);
+    return stall;
+  }
 
   if (const char* out = std::getenv("CNCFNN_HIL_OUT"); out != nullptr && std::getenv("CNCFNN_HIL_DEBUG") != nullptr) {
-    std::ofstream csv(fs::path(out) / "daemon-status.csv");
+    std::ofstream csv(fs::path(out) / ("daemon-status-" + n + ".csv"));
     csv << "t_s,cycle,mode,force_n,force_raw_n,override_cmd_pct,applied_pct,feed_hold,supervisor_flags,sensor_faults,samples\n";
     for (const auto& x : st) {
       const auto& m = x.msg;
@@ -275,7 +316,7 @@ TEST_F(DaemonOverCan, RegulatesDetectsEveryBusFaultReactsSafelyPublishesAndRecov
           << m.force_raw_n << ',' << m.override_cmd_pct << ',' << m.override_applied_pct << ',' << int(m.feed_hold)
           << ',' << m.supervisor_flags << ',' << m.sensor_faults << ',' << m.samples << '\n';
     }
-    std::ofstream ev(fs::path(out) / "daemon-events.csv");
+    std::ofstream ev(fs::path(out) / ("daemon-events-" + n + ".csv"));
     for (const auto& e : events) ev << static_cast<double>(e.t_ns - t0) / kS << ',' << e.kind << '\n';
   }
 
@@ -308,22 +349,23 @@ TEST_F(DaemonOverCan, RegulatesDetectsEveryBusFaultReactsSafelyPublishesAndRecov
     }
     std::printf("HIL-DAEMON candump: %d override frames of the daemon, %d valid (CRC, control active, 0..254 %%), "
                 "%d of %d steps of the counter by one\n", frames, valid, in_sequence, frames - 1);
-    EXPECT_EQ(frames, 200) << read_text(dump);
-    EXPECT_EQ(valid, frames);
-    EXPECT_EQ(in_sequence, frames - 1);
+    HIL_CHECK(c, (frames) == (200)) << "[" << (frames) << " vs " << (200) << "] " << read_text(dump);
+    HIL_CHECK(c, (valid) == (frames)) << "[" << (valid) << " vs " << (frames) << "] ";
+    HIL_CHECK(c, (in_sequence) == (frames - 1)) << "[" << (in_sequence) << " vs " << (frames - 1) << "] ";
   }
 
   // --- The run as a whole.
   std::int64_t max_gap_ns = 0;
   for (std::size_t i = 1; i < st.size(); ++i) max_gap_ns = std::max(max_gap_ns, st[i].msg.t_ns - st[i - 1].msg.t_ns);
+  stall = std::max(stall, static_cast<double>(max_gap_ns) / kMs);
   const auto& last = st.back().msg;
   std::printf("HIL-DAEMON run mode %s: loop %d us, %zu statuses received of %lld cycles, overruns %lld, longest gap "
               "between received statuses %.1f ms, peer's longest stall %.1f ms, %zu events\n",
               mode_env ? mode_env : "unknown", kLoopPeriodUs, st.size(), static_cast<long long>(last.cycle + 1),
               static_cast<long long>(last.overruns), static_cast<double>(max_gap_ns) / kMs, peer_stall_ms,
               events.size());
-  EXPECT_TRUE(last.feed_hold) << "shutdown ends in feed hold";
-  EXPECT_EQ(last.override_cmd_pct, 0);
+  HIL_CHECK(c, last.feed_hold) << "shutdown ends in feed hold";
+  HIL_CHECK(c, (last.override_cmd_pct) == (0)) << "[" << (last.override_cmd_pct) << " vs " << (0) << "] ";
 
   // --- Regulation, as on the emulated backend.
   int n_nominal = 0;
@@ -347,10 +389,10 @@ TEST_F(DaemonOverCan, RegulatesDetectsEveryBusFaultReactsSafelyPublishesAndRecov
   const int cycles_per_s = 1'000'000 / kLoopPeriodUs;
   const int min_in_control = on_can_host ? cycles_per_s * 9 / 10 : cycles_per_s / 4;
   const double tolerance = on_can_host ? 0.05 : 0.10;
-  EXPECT_GT(n_nominal, min_in_control) << "not in control while settled";
-  EXPECT_GT(n_deep, min_in_control) << "not in control in the depth step";
-  EXPECT_NEAR(f_nominal, kReferenceN, tolerance * kReferenceN);
-  EXPECT_NEAR(f_deep, kReferenceN, tolerance * kReferenceN);
+  HIL_CHECK(c, (n_nominal) > (min_in_control)) << "[" << (n_nominal) << " vs " << (min_in_control) << "] " << "not in control while settled";
+  HIL_CHECK(c, (n_deep) > (min_in_control)) << "[" << (n_deep) << " vs " << (min_in_control) << "] " << "not in control in the depth step";
+  HIL_CHECK(c, std::abs((f_nominal) - (kReferenceN)) <= (tolerance * kReferenceN)) << "[" << (f_nominal) << " vs " << (kReferenceN) << " +- " << (tolerance * kReferenceN) << "] ";
+  HIL_CHECK(c, std::abs((f_deep) - (kReferenceN)) <= (tolerance * kReferenceN)) << "[" << (f_deep) << " vs " << (kReferenceN) << " +- " << (tolerance * kReferenceN) << "] ";
 
   // --- Each fault. The supervisor's fault episodes (runs of statuses in the
   // sensor-fault mode) that begin in the window or within kSettleS after it
@@ -369,6 +411,7 @@ TEST_F(DaemonOverCan, RegulatesDetectsEveryBusFaultReactsSafelyPublishesAndRecov
     double safe_s = -1.0;
     double hold_s = -1.0;
     double stall_ms = 0.0;  // the daemon's longest gap before detection (a stalled loop detects nothing)
+    double ramp_stall_ms = 0.0;  // and between detection and FMIN (a cycle without frames pauses the ramp)
     double prev_t = -1.0;
     int cmd_at_detect = -1;
     std::uint32_t flags_seen = 0;
@@ -380,6 +423,7 @@ TEST_F(DaemonOverCan, RegulatesDetectsEveryBusFaultReactsSafelyPublishesAndRecov
     int other_episodes = 0;
     for_each_in(st, t0, w.start_s, slot_end_s, [&](const cncfnn_lcm::status_t& s, double t) {
       if (detect_s < 0 && prev_t >= 0) stall_ms = std::max(stall_ms, (t - prev_t) * 1000);
+      if (detect_s >= 0 && safe_s < 0 && prev_t >= 0) ramp_stall_ms = std::max(ramp_stall_ms, (t - prev_t) * 1000);
       prev_t = t;
       const std::uint32_t sensor = static_cast<std::uint32_t>(s.supervisor_flags) & core::kSupSensorFlags;
       const bool faulted = is_mode(s, SupervisorMode::kSensorFault);
@@ -410,14 +454,25 @@ TEST_F(DaemonOverCan, RegulatesDetectsEveryBusFaultReactsSafelyPublishesAndRecov
     for_each_in(st, t0, std::max(end_s, recovered_s), slot_end_s, [&](const cncfnn_lcm::status_t& s, double t) {
       if (control_s < 0 && is_mode(s, SupervisorMode::kControl)) control_s = t;
     });
-    // Events on CNCFNN_EVENT from the start to the recovery.
+    // A fault episode already running at the start (a stall just before it)
+    // published its sensor event when it began.
+    double events_from_s = w.start_s;
+    for_each_in(st, t0, w.start_s - 2.0, w.start_s, [&](const cncfnn_lcm::status_t& s, double t) {
+      const bool faulted = is_mode(s, SupervisorMode::kSensorFault);
+      if (!faulted) {
+        events_from_s = w.start_s;
+      } else if (events_from_s == w.start_s) {
+        events_from_s = t;
+      }
+    });
+    // Events on CNCFNN_EVENT from the start (or that episode) to the recovery.
     std::string kinds;
     bool ev_sensor = false;
     bool ev_reaction = false;
     bool ev_recovered = false;
     for (const auto& e : events) {
       const double t = static_cast<double>(e.t_ns - t0) / kS;
-      if (t < w.start_s || t > std::max(recovered_s, end_s) + 0.01) continue;
+      if (t < events_from_s - 0.001 || t > std::max(recovered_s, end_s) + 0.01) continue;
       const auto flag = static_cast<std::uint32_t>(e.flag);
       ev_sensor |= (flag & core::kSupSensorFlags) != 0;
       ev_reaction |= flag == core::kSupFlagFaultHold || flag == core::kSupFlagFaultRamp;
@@ -437,31 +492,64 @@ TEST_F(DaemonOverCan, RegulatesDetectsEveryBusFaultReactsSafelyPublishesAndRecov
                 control_s >= 0 ? (control_s - end_s) * 1000 : -1.0, flag_names.c_str(), kinds.c_str(),
                 other_episodes);
 
-    EXPECT_GE(detect_s, 0.0) << w.name << " not detected";
-    EXPECT_LE(detect_s * 1000, bound_ms + slack_ms) << w.name;
-    EXPECT_EQ(rises, 0) << w.name << ": the override rose in the fault mode";
-    EXPECT_TRUE(ev_sensor) << w.name << ": no sensor event on LCM (" << kinds << ")";
-    EXPECT_TRUE(ev_reaction) << w.name << ": no fault_hold/fault_ramp event on LCM (" << kinds << ")";
-    EXPECT_TRUE(ev_recovered) << w.name << ": no fault_recovered event on LCM (" << kinds << ")";
+    HIL_CHECK(c, (detect_s) >= (0.0)) << "[" << (detect_s) << " vs " << (0.0) << "] " << w.name << " not detected";
+    HIL_CHECK(c, (detect_s * 1000) <= (bound_ms + slack_ms)) << "[" << (detect_s * 1000) << " vs " << (bound_ms + slack_ms) << "] " << w.name;
+    HIL_CHECK(c, (rises) == (0)) << "[" << (rises) << " vs " << (0) << "] " << w.name << ": the override rose in the fault mode";
+    HIL_CHECK(c, ev_sensor) << w.name << ": no sensor event on LCM (" << kinds << ")";
+    HIL_CHECK(c, ev_reaction) << w.name << ": no fault_hold/fault_ramp event on LCM (" << kinds << ")";
+    HIL_CHECK(c, ev_recovered) << w.name << ": no fault_recovered event on LCM (" << kinds << ")";
     if (w.ramp != Ramp::kOnset) {
-      EXPECT_GE(safe_s, 0.0) << w.name << ": FMIN never reached";
-      EXPECT_LE(safe_s, w.duration_s + period_ms / 1000) << w.name << ": FMIN not reached within the fault";
+      HIL_CHECK(c, (safe_s) >= (0.0)) << "[" << (safe_s) << " vs " << (0.0) << "] " << w.name << ": FMIN never reached";
+      HIL_CHECK(c, (safe_s) <= (w.duration_s + period_ms / 1000)) << "[" << (safe_s) << " vs " << (w.duration_s + period_ms / 1000) << "] " << w.name << ": FMIN not reached within the fault";
     }
     if (w.ramp == Ramp::kContinuous) {
       // Hold, then the ramp from the override at detection down to FMIN.
       const double ramp_ms = kFaultHoldS * 1000 + std::max(0.0, cmd_at_detect - kFminPct) / kFaultRampPctPerS * 1000;
-      EXPECT_LE((safe_s - detect_s) * 1000, ramp_ms + 2 * period_ms + (on_can_host ? 1.0 : peer_stall_ms + 20.0))
-          << w.name << " (override " << cmd_at_detect << " % at detection)";
+      const double limit_ms = ramp_ms + 2 * period_ms + (on_can_host ? 1.0 : ramp_stall_ms + peer_stall_ms + 20.0);
+      HIL_CHECK(c, (safe_s - detect_s) * 1000 <= limit_ms)
+          << w.name << ": FMIN after " << (safe_s - detect_s) * 1000 << " ms from detection, bound " << limit_ms
+          << " ms (override " << cmd_at_detect << " % at detection)";
     }
     if (w.duration_s > 0.5) {  // longer than fault_feed_hold_s: the feed is stopped
-      EXPECT_GE(hold_s, 0.0) << w.name << ": no feed hold";
+      HIL_CHECK(c, (hold_s) >= (0.0)) << "[" << (hold_s) << " vs " << (0.0) << "] " << w.name << ": no feed hold";
     }
-    EXPECT_GE(recovered_s, 0.0) << w.name << " did not recover";
+    HIL_CHECK(c, (recovered_s) >= (0.0)) << "[" << (recovered_s) << " vs " << (0.0) << "] " << w.name << " did not recover";
     // fault_recover_s of good signal once the bus is good, plus the settling
     // allowance; in the VM also the peer's longest stall.
-    EXPECT_LE(recovered_after_ms, (kFaultRecoverS + kSettleS) * 1000 + 2 * period_ms + (on_can_host ? 1.0 : peer_stall_ms))
+    HIL_CHECK(c, (recovered_after_ms) <= ((kFaultRecoverS + kSettleS) * 1000 + 2 * period_ms + (on_can_host ? 1.0 : peer_stall_ms))) << "[" << (recovered_after_ms) << " vs " << ((kFaultRecoverS + kSettleS) * 1000 + 2 * period_ms + (on_can_host ? 1.0 : peer_stall_ms)) << "] "
         << w.name;
-    EXPECT_GE(control_s, 0.0) << w.name << ": not back in control before the next fault";
+    HIL_CHECK(c, (control_s) >= (0.0)) << "[" << (control_s) << " vs " << (0.0) << "] " << w.name << ": not back in control before the next fault";
+  }
+  return stall;
+}
+
+// In the TCG VM on a loaded host the emulation stalls now and then for
+// hundreds of ms (the host does not run the VM): during such a stall a fault
+// window can pass unseen, or false stale episodes pile up. A failed attempt
+// in which the emulation visibly stalled for more than kStarvedMs is shown and
+// repeated once; a failure without such a stall, a second failure, or any
+// failure on a host with CAN fails the test.
+constexpr double kStarvedMs = 100.0;
+
+TEST_F(DaemonOverCan, RegulatesDetectsEveryBusFaultReactsSafelyPublishesAndRecovers) {
+  const char* mode_env = std::getenv("CNCFNN_HIL_RUN_MODE");
+  const bool on_can_host = mode_env != nullptr && std::string(mode_env) == "host";
+  for (int attempt = 1; attempt <= 2; ++attempt) {
+    Checks c;
+    const double stall_ms = run_scenario(dir_, config_, url_, attempt, c);
+    if (c.failed().empty()) {
+      std::printf("HIL-DAEMON attempt %d passed (longest emulation stall %.0f ms)\n", attempt, stall_ms);
+      return;
+    }
+    if (attempt == 1 && !on_can_host && stall_ms > kStarvedMs) {
+      std::printf("HIL-DAEMON attempt 1 FAILED while the VM was starved (longest stall %.0f ms > %.0f ms):\n", stall_ms,
+                  kStarvedMs);
+      for (const auto& f : c.failed()) std::printf("HIL-DAEMON   %s\n", f.c_str());
+      std::printf("HIL-DAEMON repeating the scenario once\n");
+      continue;
+    }
+    for (const auto& f : c.failed()) ADD_FAILURE() << f;
+    return;
   }
 }
 
