@@ -245,8 +245,11 @@ void CanBusPeer::flush_delayed(std::int64_t t_ns) noexcept {
 }
 
 void CanBusPeer::step(std::int64_t t_ns) noexcept {
-  if (last_step_ns_ >= 0) stats_.max_step_gap_ns = std::max(stats_.max_step_gap_ns, t_ns - last_step_ns_);
+  const std::int64_t step_ns = last_step_ns_ >= 0 ? t_ns - last_step_ns_ : kNsPerMs;
+  if (last_step_ns_ >= 0) stats_.max_step_gap_ns = std::max(stats_.max_step_gap_ns, step_ns);
   last_step_ns_ = t_ns;
+  // Babble is a rate per ms: a longer step sends more (at most 8 ms worth after a stall).
+  const std::int64_t babble_ms = std::clamp<std::int64_t>((step_ns + kNsPerMs / 2) / kNsPerMs, 1, 8);
   receive_commands(t_ns);
   flush_delayed(t_ns);
   const FaultWindow* dyn_fault = active_fault(PeerNode::kDynamometer, t_ns);
@@ -309,7 +312,7 @@ void CanBusPeer::step(std::int64_t t_ns) noexcept {
   }
   for (const FaultWindow* f : {dyn_fault, gw_fault}) {
     if (!f || f->kind != PeerFault::kBabble) continue;
-    for (int i = 0; i < f->babble_frames_per_ms; ++i) {
+    for (std::int64_t i = 0; i < f->babble_frames_per_ms * babble_ms; ++i) {
       can::Frame b;
       b.id = f->babble_id;
       b.dlc = 8;

@@ -122,6 +122,22 @@ TEST(CanPeer, DropWindowDropsAboutTheShare) {
   EXPECT_NEAR(share, 0.3, 0.03);
 }
 
+TEST(CanPeer, BabbleRateIsPerMillisecondWhateverTheStepPeriod) {
+  // 4 ms steps through a 0.4 s window at 20 frames/ms: steps at 4..396 ms are
+  // in it, the first counts as 1 ms (no step before it), the others as 4 ms.
+  ProfilePlant plant(ProfilePlant::Params{});
+  FaultWindow w;
+  w.kind = PeerFault::kBabble;
+  w.start_s = 0.0;
+  w.duration_s = 0.4;
+  w.babble_frames_per_ms = 20;
+  CanBusPeer peer(peer_config(), plant, {w});
+  for (std::int64_t t = 4; t <= 400; t += 4) peer.step(t * kMs);
+  EXPECT_EQ(peer.stats().babble_sent, 20u * (1u + 4u * 98u));
+  EXPECT_EQ(peer.stats().force_sent, 400u);
+  EXPECT_EQ(peer.stats().max_step_gap_ns, 4 * kMs);
+}
+
 TEST(CanPeer, BadFaultWindowIsRejectedWithItsIndex) {
   ProfilePlant plant(ProfilePlant::Params{});
   FaultWindow w;

@@ -20,6 +20,7 @@
 
 #include "hal/socketcan_cnc_interface.hpp"
 #include "hal/socketcan_force_source.hpp"
+#include "tests/hil/hil_checks.hpp"
 #include "tests/hil/peer_process.hpp"
 
 namespace cncfnn::hal {
@@ -58,7 +59,9 @@ struct Cycle {
 using test::finish_peer;
 using test::spawn_peer;
 
-TEST(CanPeerHil, LoopRegulatesAndEveryInjectedFaultIsDetectedAndRecovered) {
+// One attempt; returns the longest stall of the emulation seen (loop or peer), ms.
+double run_fault_scenario(test::Checks& checks) {
+  double stall = 0.0;
   SocketCanConfig cfg;
   cfg.interface = "vcan0";
   // Faults one after another, 0.9 s apart, after 5 s of regulation through the
@@ -91,7 +94,10 @@ TEST(CanPeerHil, LoopRegulatesAndEveryInjectedFaultIsDetectedAndRecovered) {
     args.push_back(w.spec + ",start=" + std::to_string(w.start_s) + ",duration=" + std::to_string(w.duration_s));
   }
   const test::PeerProcess peer = spawn_peer(args);
-  ASSERT_GT(peer.pid, 0) << "could not start " << CNCFNN_CANPEER_PATH;
+  if (!(peer.pid > 0)) {
+    HIL_CHECK(checks, false) << peer.pid << " vs " << 0 << ": " << "could not start " << CNCFNN_CANPEER_PATH;
+    return stall;
+  }
 
   timespec next{};
   next.tv_sec = static_cast<time_t>(t0 / kS);
@@ -143,8 +149,13 @@ TEST(CanPeerHil, LoopRegulatesAndEveryInjectedFaultIsDetectedAndRecovered) {
   cnc.deactivate();
   double peer_stall_ms = 0.0;
   const int wstatus = finish_peer(peer, peer_stall_ms);
-  EXPECT_TRUE(WIFEXITED(wstatus) && WEXITSTATUS(wstatus) == 0) << "peer exit status " << wstatus;
-  ASSERT_GE(peer_stall_ms, 0.0) << "the peer did not report its stalls";
+  HIL_CHECK(checks, WIFEXITED(wstatus) && WEXITSTATUS(wstatus) == 0) << "peer exit status " << wstatus;
+  stall = peer_stall_ms;
+  for (std::size_t i = 1; i < log.size(); ++i) stall = std::max(stall, (log[i].t_s - log[i - 1].t_s) * 1000);
+  if (!(peer_stall_ms >= 0.0)) {
+    HIL_CHECK(checks, false) << peer_stall_ms << " vs " << 0.0 << ": " << "the peer did not report its stalls";
+    return stall;
+  }
 
   auto mean_force = [&](double a, double b) {
     double s = 0;
@@ -164,8 +175,8 @@ TEST(CanPeerHil, LoopRegulatesAndEveryInjectedFaultIsDetectedAndRecovered) {
               "depth doubled at 2 s)\n", before_step, in_step, kReferenceN);
   // Loop stalls under emulation disturb the regulation: 15 % there, 5 % on a CAN host.
   const double tolerance = (mode && std::string(mode) == "host") ? 0.05 : 0.15;
-  EXPECT_NEAR(before_step, kReferenceN, tolerance * kReferenceN);
-  EXPECT_NEAR(in_step, kReferenceN, tolerance * kReferenceN);
+  HIL_CHECK(checks, std::abs(before_step - kReferenceN) <= tolerance * kReferenceN) << before_step << " vs " << kReferenceN << ": ";
+  HIL_CHECK(checks, std::abs(in_step - kReferenceN) <= tolerance * kReferenceN) << in_step << " vs " << kReferenceN << ": ";
 
   if (std::getenv("CNCFNN_HIL_DEBUG")) {
     Status last = Status::kOk;
@@ -224,11 +235,11 @@ TEST(CanPeerHil, LoopRegulatesAndEveryInjectedFaultIsDetectedAndRecovered) {
     std::printf("HIL-TIMING fault %-15s detected after %6.1f ms (bound %3.0f + slack), recovered %6.1f ms after "
                 "it ended, flags 0x%03x, override rises while faulted: %d, loop stall before detection %.1f ms\n",
                 w.name, detect_s * 1000, w.limit_ms, recover_s * 1000, seen, rises, max_gap_ms);
-    EXPECT_GE(detect_s, 0.0) << w.name << " not detected";
-    EXPECT_LE(detect_s * 1000, w.limit_ms + (on_can_host ? 0.0 : max_gap_ms) + slack_ms) << w.name;
-    EXPECT_GE(recover_s, 0.0) << w.name << " did not recover";
-    EXPECT_LE(recover_s, 0.200) << w.name;
-    EXPECT_EQ(rises, 0) << w.name << ": override rose during the fault";
+    HIL_CHECK(checks, detect_s >= 0.0) << detect_s << " vs " << 0.0 << ": " << w.name << " not detected";
+    HIL_CHECK(checks, detect_s * 1000 <= w.limit_ms + (on_can_host ? 0.0 : max_gap_ms) + slack_ms) << detect_s * 1000 << " vs " << w.limit_ms + (on_can_host ? 0.0 : max_gap_ms) + slack_ms << ": " << w.name;
+    HIL_CHECK(checks, recover_s >= 0.0) << recover_s << " vs " << 0.0 << ": " << w.name << " did not recover";
+    HIL_CHECK(checks, recover_s <= 0.200) << recover_s << " vs " << 0.200 << ": " << w.name;
+    HIL_CHECK(checks, rises == 0) << rises << " vs " << 0 << ": " << w.name << ": override rose during the fault";
   }
   std::printf("HIL-TIMING force source: accepted %llu, rejected %llu, lost %llu, timeouts %llu, budget hits %llu\n",
               static_cast<unsigned long long>(force.stats().frames_accepted),
@@ -236,6 +247,13 @@ TEST(CanPeerHil, LoopRegulatesAndEveryInjectedFaultIsDetectedAndRecovered) {
               static_cast<unsigned long long>(force.stats().frames_lost),
               static_cast<unsigned long long>(force.stats().stream_timeouts),
               static_cast<unsigned long long>(force.stats().rx_budget_hits));
+  return stall;
+}
+
+TEST(CanPeerHil, LoopRegulatesAndEveryInjectedFaultIsDetectedAndRecovered) {
+  const char* mode = std::getenv("CNCFNN_HIL_RUN_MODE");
+  test::run_with_one_repeat_if_starved("HIL-TIMING", mode && std::string(mode) == "host", 100.0,
+                                       [](int, test::Checks& checks) { return run_fault_scenario(checks); });
 }
 
 // The peer with the simulated machine (sim::MachineModel of the paper's

@@ -33,6 +33,7 @@
 #include "hal/monotonic_clock.hpp"
 #include "tests/daemon/daemon_process.hpp"
 #include "tests/daemon/lcm_capture.hpp"
+#include "tests/hil/hil_checks.hpp"
 #include "tests/hil/peer_process.hpp"
 
 namespace cncfnn::test {
@@ -54,6 +55,10 @@ constexpr int kLoopPeriodUs = 4000;
 constexpr int kForceTimeoutMs = 20;
 constexpr int kStatusTimeoutMs = 50;
 constexpr double kStaleTimeoutS = 0.020;
+// The peer steps every 4 ms (force frames still at 1 kHz, four per step): a
+// bad frame reaches the daemon within one step.
+constexpr int kPeerStepUs = 4000;
+constexpr double kNextFrameMs = kPeerStepUs / 1000.0;
 constexpr double kReferenceN = 750.0;  // shipped
 constexpr double kFminPct = 40.0;      // shipped
 constexpr double kFaultHoldS = 0.02;   // shipped
@@ -77,17 +82,17 @@ struct Window {
   std::string spec;  // --fault value without start/duration
   double start_s;
   double duration_s;
-  double timeout_ms;  // the configured timeout that bounds detection (1: the next frame shows it)
+  double timeout_ms;  // the configured timeout that bounds detection (data faults: the next frame)
   Ramp ramp;
 };
 
 std::vector<Window> fault_windows() {
   return {
       {"dynamometer silent", "silent", 8.5, 0.7, kForceTimeoutMs, Ramp::kContinuous},
-      {"corrupt CRC", "corrupt-crc", 10.5, 0.3, 1, Ramp::kContinuous},
-      {"frozen counter", "freeze-counter", 11.8, 0.3, 1, Ramp::kContinuous},
-      {"out of range (7000 N)", "out-of-range", 13.1, 0.3, 1, Ramp::kContinuous},
-      {"babble 0x110 20/ms", "babble,id=0x110,rate=20", 14.4, 0.3, 1, Ramp::kContinuous},
+      {"corrupt CRC", "corrupt-crc", 10.5, 0.3, kNextFrameMs, Ramp::kContinuous},
+      {"frozen counter", "freeze-counter", 11.8, 0.3, kNextFrameMs, Ramp::kContinuous},
+      {"out of range (7000 N)", "out-of-range", 13.1, 0.3, kNextFrameMs, Ramp::kContinuous},
+      {"babble 0x110 20/ms", "babble,id=0x110,rate=20", 14.4, 0.3, kNextFrameMs, Ramp::kContinuous},
       {"drop 90 %", "drop,share=0.9", 15.7, 0.4, kForceTimeoutMs, Ramp::kIntermittent},
       {"delay 50 ms", "delay,delay=0.05", 17.0, 0.3, kForceTimeoutMs, Ramp::kOnset},
       {"gateway silent", "silent,node=gateway", 18.3, 0.3, kStatusTimeoutMs, Ramp::kContinuous},
@@ -117,38 +122,6 @@ void sleep_until_ns(std::int64_t t_ns) {
 
 bool is_mode(const cncfnn_lcm::status_t& s, SupervisorMode m) { return s.mode == static_cast<int8_t>(m); }
 
-// Check results of one attempt: collected, not reported at once, so that a
-// run the VM starved can be repeated (see the test at the end).
-class Checks {
- public:
-  class Entry {
-   public:
-    Entry(std::vector<std::string>& out, bool ok, const char* what, int line) : out_(out), ok_(ok) {
-      if (!ok_) s_ << "line " << line << ": " << what << ": ";
-    }
-    Entry(const Entry&) = delete;
-    Entry& operator=(const Entry&) = delete;
-    ~Entry() {
-      if (!ok_) out_.push_back(s_.str());
-    }
-    template <typename T>
-    Entry& operator<<(const T& v) {
-      if (!ok_) s_ << v;
-      return *this;
-    }
-
-   private:
-    std::vector<std::string>& out_;
-    bool ok_;
-    std::ostringstream s_;
-  };
-  Entry check(bool ok, const char* what, int line) { return Entry(failed_, ok, what, line); }
-  [[nodiscard]] const std::vector<std::string>& failed() const { return failed_; }
-
- private:
-  std::vector<std::string> failed_;
-};
-#define HIL_CHECK(checks, cond) (checks).check((cond), #cond, __LINE__)
 
 class DaemonOverCan : public ::testing::Test {
  protected:
@@ -268,10 +241,16 @@ double run_scenario(const fs::path& dir, const fs::path& config, const std::stri
     HIL_CHECK(c, false) << "candump could not be started";
     return stall;
   }
-  const std::int64_t t0 = hal::monotonic_ns() + 300 * kMs;
+  // Loaded once first: the binary and its libraries come over 9p in the VM,
+  // which under host load has taken seconds (the schedule would start unseen).
+  if (std::system((std::string(CNCFNN_CANPEER_PATH) + " --help > /dev/null").c_str()) != 0) {
+    HIL_CHECK(c, false) << CNCFNN_CANPEER_PATH << " --help failed";
+    return stall;
+  }
+  const std::int64_t t0 = hal::monotonic_ns() + 500 * kMs;
   std::vector<std::string> args = {CNCFNN_CANPEER_PATH, "--plant", "profile", "--interface", "vcan0",
                                    "--duration", std::to_string(kPeerRunS), "--start-at-ns", std::to_string(t0),
-                                   "--noise", "1.0", "--rt-priority", "70", "--step-us", "2000",
+                                   "--noise", "1.0", "--rt-priority", "70", "--step-us", std::to_string(kPeerStepUs),
                                    "--depth-step-start", std::to_string(kDepthStep[0]),
                                    "--depth-step-end", std::to_string(kDepthStep[1]),
                                    "--depth-step-factor", "1.5"};
@@ -374,10 +353,12 @@ double run_scenario(const fs::path& dir, const fs::path& config, const std::stri
   const double f_deep = mean_force_in_control(st, t0, kSettledDeep[0], kSettledDeep[1], n_deep);
   double ovr_nominal = 0.0;
   double ovr_deep = 0.0;
-  for_each_in(st, t0, kSettledNominal[0], kSettledNominal[1],
-              [&](const cncfnn_lcm::status_t& s, double) { ovr_nominal += s.override_cmd_pct; });
-  for_each_in(st, t0, kSettledDeep[0], kSettledDeep[1],
-              [&](const cncfnn_lcm::status_t& s, double) { ovr_deep += s.override_cmd_pct; });
+  for_each_in(st, t0, kSettledNominal[0], kSettledNominal[1], [&](const cncfnn_lcm::status_t& s, double) {
+    if (is_mode(s, SupervisorMode::kControl)) ovr_nominal += s.override_cmd_pct;
+  });
+  for_each_in(st, t0, kSettledDeep[0], kSettledDeep[1], [&](const cncfnn_lcm::status_t& s, double) {
+    if (is_mode(s, SupervisorMode::kControl)) ovr_deep += s.override_cmd_pct;
+  });
   std::printf("HIL-DAEMON regulation: mean tooth-peak force %.1f N (%d statuses in control, mean override %.1f %%) "
               "at %.0f-%.0f s, %.1f N (%d, %.1f %%) at %.0f-%.0f s with the depth x1.5; reference %.0f N\n",
               f_nominal, n_nominal, n_nominal ? ovr_nominal / n_nominal : 0.0, kSettledNominal[0], kSettledNominal[1],
@@ -417,6 +398,9 @@ double run_scenario(const fs::path& dir, const fs::path& config, const std::stri
     std::uint32_t flags_seen = 0;
     int rises = 0;  // statuses in the fault mode with a higher override than the one before
     int prev_cmd = -1;
+    std::int64_t prev_cycle = -1;
+    int prev_mode = -1;
+    std::string first_rise;
     bool in_episode = false;
     double recovered_s = -1.0;  // end of the injected fault's last episode
     bool injected_open = false;
@@ -434,8 +418,18 @@ double run_scenario(const fs::path& dir, const fs::path& config, const std::stri
       }
       if (detect_s >= 0 && safe_s < 0 && s.override_cmd_pct <= kFminPct) safe_s = t - w.start_s;
       if (detect_s >= 0 && hold_s < 0 && s.feed_hold) hold_s = t - w.start_s;
-      if (faulted && prev_cmd >= 0 && s.override_cmd_pct > prev_cmd) ++rises;
+      if (faulted && prev_cmd >= 0 && s.override_cmd_pct > prev_cmd) {
+        if (rises++ == 0) {
+          std::ostringstream d;
+          d << "cycle " << prev_cycle << " (mode " << prev_mode << ") " << prev_cmd << " % -> cycle " << s.cycle
+            << " (mode " << int(s.mode) << ", flags 0x" << std::hex << s.supervisor_flags << std::dec << ") "
+            << s.override_cmd_pct << " % at " << t << " s";
+          first_rise = d.str();
+        }
+      }
       prev_cmd = s.override_cmd_pct;
+      prev_cycle = s.cycle;
+      prev_mode = int(s.mode);
       if (faulted && !in_episode) {
         if (t <= end_s + kSettleS) {
           injected_open = true;
@@ -494,7 +488,7 @@ double run_scenario(const fs::path& dir, const fs::path& config, const std::stri
 
     HIL_CHECK(c, (detect_s) >= (0.0)) << "[" << (detect_s) << " vs " << (0.0) << "] " << w.name << " not detected";
     HIL_CHECK(c, (detect_s * 1000) <= (bound_ms + slack_ms)) << "[" << (detect_s * 1000) << " vs " << (bound_ms + slack_ms) << "] " << w.name;
-    HIL_CHECK(c, (rises) == (0)) << "[" << (rises) << " vs " << (0) << "] " << w.name << ": the override rose in the fault mode";
+    HIL_CHECK(c, (rises) == (0)) << "[" << (rises) << " vs " << (0) << "] " << w.name << ": the override rose in the fault mode, first: " << first_rise;
     HIL_CHECK(c, ev_sensor) << w.name << ": no sensor event on LCM (" << kinds << ")";
     HIL_CHECK(c, ev_reaction) << w.name << ": no fault_hold/fault_ramp event on LCM (" << kinds << ")";
     HIL_CHECK(c, ev_recovered) << w.name << ": no fault_recovered event on LCM (" << kinds << ")";
@@ -534,23 +528,9 @@ constexpr double kStarvedMs = 100.0;
 TEST_F(DaemonOverCan, RegulatesDetectsEveryBusFaultReactsSafelyPublishesAndRecovers) {
   const char* mode_env = std::getenv("CNCFNN_HIL_RUN_MODE");
   const bool on_can_host = mode_env != nullptr && std::string(mode_env) == "host";
-  for (int attempt = 1; attempt <= 2; ++attempt) {
-    Checks c;
-    const double stall_ms = run_scenario(dir_, config_, url_, attempt, c);
-    if (c.failed().empty()) {
-      std::printf("HIL-DAEMON attempt %d passed (longest emulation stall %.0f ms)\n", attempt, stall_ms);
-      return;
-    }
-    if (attempt == 1 && !on_can_host && stall_ms > kStarvedMs) {
-      std::printf("HIL-DAEMON attempt 1 FAILED while the VM was starved (longest stall %.0f ms > %.0f ms):\n", stall_ms,
-                  kStarvedMs);
-      for (const auto& f : c.failed()) std::printf("HIL-DAEMON   %s\n", f.c_str());
-      std::printf("HIL-DAEMON repeating the scenario once\n");
-      continue;
-    }
-    for (const auto& f : c.failed()) ADD_FAILURE() << f;
-    return;
-  }
+  run_with_one_repeat_if_starved("HIL-DAEMON", on_can_host, kStarvedMs, [&](int attempt, Checks& c) {
+    return run_scenario(dir_, config_, url_, attempt, c);
+  });
 }
 
 }  // namespace
