@@ -337,6 +337,19 @@ double run_scenario(const fs::path& dir, const fs::path& config, const std::stri
   std::int64_t max_gap_ns = 0;
   for (std::size_t i = 1; i < st.size(); ++i) max_gap_ns = std::max(max_gap_ns, st[i].msg.t_ns - st[i - 1].msg.t_ns);
   stall = std::max(stall, static_cast<double>(max_gap_ns) / kMs);
+  std::vector<double> compute_us;
+  std::vector<double> latency_us;
+  for (const auto& x : st) {
+    compute_us.push_back(x.msg.compute_ns / 1000.0);
+    latency_us.push_back(x.msg.wake_latency_ns / 1000.0);
+  }
+  auto pct = [](std::vector<double> v, double q) {
+    std::sort(v.begin(), v.end());
+    return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))];
+  };
+  std::printf("HIL-DAEMON cycle work p50 %.0f us, p99 %.0f us, max %.0f us; wake-up latency p50 %.0f us, p99 %.0f us\n",
+              pct(compute_us, 0.5), pct(compute_us, 0.99), pct(compute_us, 1.0), pct(latency_us, 0.5),
+              pct(latency_us, 0.99));
   const auto& last = st.back().msg;
   std::printf("HIL-DAEMON run mode %s: loop %d us, %zu statuses received of %lld cycles, overruns %lld, longest gap "
               "between received statuses %.1f ms, peer's longest stall %.1f ms, %zu events\n",
