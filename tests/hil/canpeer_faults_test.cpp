@@ -95,7 +95,7 @@ double run_fault_scenario(test::Checks& checks) {
   }
   const test::PeerProcess peer = spawn_peer(args);
   if (!(peer.pid > 0)) {
-    HIL_CHECK(checks, false) << peer.pid << " vs " << 0 << ": " << "could not start " << CNCFNN_CANPEER_PATH;
+    HIL_CHECK(checks, false) << "could not start " << CNCFNN_CANPEER_PATH;
     return stall;
   }
 
@@ -153,7 +153,7 @@ double run_fault_scenario(test::Checks& checks) {
   stall = peer_stall_ms;
   for (std::size_t i = 1; i < log.size(); ++i) stall = std::max(stall, (log[i].t_s - log[i - 1].t_s) * 1000);
   if (!(peer_stall_ms >= 0.0)) {
-    HIL_CHECK(checks, false) << peer_stall_ms << " vs " << 0.0 << ": " << "the peer did not report its stalls";
+    HIL_CHECK(checks, false) << "the peer did not report its stalls";
     return stall;
   }
 
@@ -175,8 +175,8 @@ double run_fault_scenario(test::Checks& checks) {
               "depth doubled at 2 s)\n", before_step, in_step, kReferenceN);
   // Loop stalls under emulation disturb the regulation: 15 % there, 5 % on a CAN host.
   const double tolerance = (mode && std::string(mode) == "host") ? 0.05 : 0.15;
-  HIL_CHECK(checks, std::abs(before_step - kReferenceN) <= tolerance * kReferenceN) << before_step << " vs " << kReferenceN << ": ";
-  HIL_CHECK(checks, std::abs(in_step - kReferenceN) <= tolerance * kReferenceN) << in_step << " vs " << kReferenceN << ": ";
+  HIL_CHECK(checks, std::abs(before_step - kReferenceN) <= tolerance * kReferenceN) << before_step << " N";
+  HIL_CHECK(checks, std::abs(in_step - kReferenceN) <= tolerance * kReferenceN) << in_step << " N";
 
   if (std::getenv("CNCFNN_HIL_DEBUG")) {
     Status last = Status::kOk;
@@ -235,11 +235,12 @@ double run_fault_scenario(test::Checks& checks) {
     std::printf("HIL-TIMING fault %-15s detected after %6.1f ms (bound %3.0f + slack), recovered %6.1f ms after "
                 "it ended, flags 0x%03x, override rises while faulted: %d, loop stall before detection %.1f ms\n",
                 w.name, detect_s * 1000, w.limit_ms, recover_s * 1000, seen, rises, max_gap_ms);
-    HIL_CHECK(checks, detect_s >= 0.0) << detect_s << " vs " << 0.0 << ": " << w.name << " not detected";
-    HIL_CHECK(checks, detect_s * 1000 <= w.limit_ms + (on_can_host ? 0.0 : max_gap_ms) + slack_ms) << detect_s * 1000 << " vs " << w.limit_ms + (on_can_host ? 0.0 : max_gap_ms) + slack_ms << ": " << w.name;
-    HIL_CHECK(checks, recover_s >= 0.0) << recover_s << " vs " << 0.0 << ": " << w.name << " did not recover";
-    HIL_CHECK(checks, recover_s <= 0.200) << recover_s << " vs " << 0.200 << ": " << w.name;
-    HIL_CHECK(checks, rises == 0) << rises << " vs " << 0 << ": " << w.name << ": override rose during the fault";
+    const double limit_ms = w.limit_ms + (on_can_host ? 0.0 : max_gap_ms) + slack_ms;
+    HIL_CHECK(checks, detect_s >= 0.0) << w.name << " not detected";
+    HIL_CHECK(checks, detect_s * 1000 <= limit_ms) << w.name << " after " << detect_s * 1000 << " ms, bound " << limit_ms;
+    HIL_CHECK(checks, recover_s >= 0.0) << w.name << " did not recover";
+    HIL_CHECK(checks, recover_s <= 0.200) << w.name << " recovered after " << recover_s << " s";
+    HIL_CHECK(checks, rises == 0) << w.name << ": override rose " << rises << " times during the fault";
   }
   std::printf("HIL-TIMING force source: accepted %llu, rejected %llu, lost %llu, timeouts %llu, budget hits %llu\n",
               static_cast<unsigned long long>(force.stats().frames_accepted),

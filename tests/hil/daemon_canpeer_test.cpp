@@ -231,8 +231,8 @@ double run_scenario(const fs::path& dir, const fs::path& config, const std::stri
     }
     std::printf("HIL-DAEMON cansend: golden force frame accepted in %d cycle(s), wrong-CRC frame rejected in %d\n",
                 accepted, rejected);
-    HIL_CHECK(c, (accepted) == (1)) << "[" << (accepted) << " vs " << (1) << "] " << "the daemon did not take the golden force frame typed with cansend";
-    HIL_CHECK(c, (rejected) == (1)) << "[" << (rejected) << " vs " << (1) << "] " << "the daemon did not flag the wrong-CRC frame";
+    HIL_CHECK(c, accepted == 1) << "the golden force frame typed with cansend showed in " << accepted << " cycles";
+    HIL_CHECK(c, rejected == 1) << "the wrong-CRC frame was flagged in " << rejected << " cycles";
   }
 
   // --- The peer, with the daemon's override frames recorded by candump.
@@ -273,16 +273,16 @@ double run_scenario(const fs::path& dir, const fs::path& config, const std::stri
   const auto st = cap.status();
   const auto events = cap.events();
   const std::string log = daemon.output();
-  HIL_CHECK(c, (daemon_rc) == (0)) << "[" << (daemon_rc) << " vs " << (0) << "] " << log;
-  HIL_CHECK(c, (log.find("stopped in the safe state")) != (std::string::npos)) << "[" << (log.find("stopped in the safe state")) << " vs " << (std::string::npos) << "] " << log;
+  HIL_CHECK(c, daemon_rc == 0) << "exit code " << daemon_rc << ": " << log;
+  HIL_CHECK(c, log.find("stopped in the safe state") != std::string::npos) << log;
   HIL_CHECK(c, WIFEXITED(wstatus) && WEXITSTATUS(wstatus) == 0) << "peer exit status " << wstatus;
   stall = peer_stall_ms;
   if (peer_stall_ms < 0.0) {
-    HIL_CHECK(c, false) << "[" << (peer_stall_ms) << " vs " << (0.0) << "] " << "the peer did not report its stalls";
+    HIL_CHECK(c, false) << "the peer did not report its stalls";
     return stall;
   }
   if (!(!(st.empty()))) {
-    HIL_CHECK(c, false);
+    HIL_CHECK(c, false) << "no status received";
     return stall;
   }
 
@@ -328,9 +328,9 @@ double run_scenario(const fs::path& dir, const fs::path& config, const std::stri
     }
     std::printf("HIL-DAEMON candump: %d override frames of the daemon, %d valid (CRC, control active, 0..254 %%), "
                 "%d of %d steps of the counter by one\n", frames, valid, in_sequence, frames - 1);
-    HIL_CHECK(c, (frames) == (200)) << "[" << (frames) << " vs " << (200) << "] " << read_text(dump);
-    HIL_CHECK(c, (valid) == (frames)) << "[" << (valid) << " vs " << (frames) << "] ";
-    HIL_CHECK(c, (in_sequence) == (frames - 1)) << "[" << (in_sequence) << " vs " << (frames - 1) << "] ";
+    HIL_CHECK(c, frames == 200) << frames << " frames: " << read_text(dump);
+    HIL_CHECK(c, valid == frames) << valid << " vs " << frames;
+    HIL_CHECK(c, in_sequence == (frames - 1)) << in_sequence << " vs " << (frames - 1);
   }
 
   // --- The run as a whole.
@@ -357,7 +357,7 @@ double run_scenario(const fs::path& dir, const fs::path& config, const std::stri
               static_cast<long long>(last.overruns), static_cast<double>(max_gap_ns) / kMs, peer_stall_ms,
               events.size());
   HIL_CHECK(c, last.feed_hold) << "shutdown ends in feed hold";
-  HIL_CHECK(c, (last.override_cmd_pct) == (0)) << "[" << (last.override_cmd_pct) << " vs " << (0) << "] ";
+  HIL_CHECK(c, last.override_cmd_pct == 0) << "shutdown ends at " << last.override_cmd_pct << " %";
 
   // --- Regulation, as on the emulated backend.
   int n_nominal = 0;
@@ -383,10 +383,10 @@ double run_scenario(const fs::path& dir, const fs::path& config, const std::stri
   const int cycles_per_s = 1'000'000 / kLoopPeriodUs;
   const int min_in_control = on_can_host ? cycles_per_s * 9 / 10 : cycles_per_s / 4;
   const double tolerance = on_can_host ? 0.05 : 0.10;
-  HIL_CHECK(c, (n_nominal) > (min_in_control)) << "[" << (n_nominal) << " vs " << (min_in_control) << "] " << "not in control while settled";
-  HIL_CHECK(c, (n_deep) > (min_in_control)) << "[" << (n_deep) << " vs " << (min_in_control) << "] " << "not in control in the depth step";
-  HIL_CHECK(c, std::abs((f_nominal) - (kReferenceN)) <= (tolerance * kReferenceN)) << "[" << (f_nominal) << " vs " << (kReferenceN) << " +- " << (tolerance * kReferenceN) << "] ";
-  HIL_CHECK(c, std::abs((f_deep) - (kReferenceN)) <= (tolerance * kReferenceN)) << "[" << (f_deep) << " vs " << (kReferenceN) << " +- " << (tolerance * kReferenceN) << "] ";
+  HIL_CHECK(c, n_nominal > min_in_control) << "only " << n_nominal << " statuses in control while settled";
+  HIL_CHECK(c, n_deep > min_in_control) << "only " << n_deep << " statuses in control in the depth step";
+  HIL_CHECK(c, std::abs(f_nominal - kReferenceN) <= tolerance * kReferenceN) << "nominal depth: " << f_nominal << " N";
+  HIL_CHECK(c, std::abs(f_deep - kReferenceN) <= tolerance * kReferenceN) << "depth step: " << f_deep << " N";
 
   // --- Each fault. The supervisor's fault episodes (runs of statuses in the
   // sensor-fault mode) that begin in the window or within kSettleS after it
@@ -499,15 +499,16 @@ double run_scenario(const fs::path& dir, const fs::path& config, const std::stri
                 control_s >= 0 ? (control_s - end_s) * 1000 : -1.0, flag_names.c_str(), kinds.c_str(),
                 other_episodes);
 
-    HIL_CHECK(c, (detect_s) >= (0.0)) << "[" << (detect_s) << " vs " << (0.0) << "] " << w.name << " not detected";
-    HIL_CHECK(c, (detect_s * 1000) <= (bound_ms + slack_ms)) << "[" << (detect_s * 1000) << " vs " << (bound_ms + slack_ms) << "] " << w.name;
-    HIL_CHECK(c, (rises) == (0)) << "[" << (rises) << " vs " << (0) << "] " << w.name << ": the override rose in the fault mode, first: " << first_rise;
+    HIL_CHECK(c, detect_s >= 0.0) << w.name << " not detected";
+    HIL_CHECK(c, detect_s * 1000 <= bound_ms + slack_ms)
+        << w.name << " detected after " << detect_s * 1000 << " ms, bound " << bound_ms + slack_ms << " ms";
+    HIL_CHECK(c, rises == 0) << w.name << ": the override rose " << rises << " times in the fault mode, first: " << first_rise;
     HIL_CHECK(c, ev_sensor) << w.name << ": no sensor event on LCM (" << kinds << ")";
     HIL_CHECK(c, ev_reaction) << w.name << ": no fault_hold/fault_ramp event on LCM (" << kinds << ")";
     HIL_CHECK(c, ev_recovered) << w.name << ": no fault_recovered event on LCM (" << kinds << ")";
     if (w.ramp != Ramp::kOnset) {
-      HIL_CHECK(c, (safe_s) >= (0.0)) << "[" << (safe_s) << " vs " << (0.0) << "] " << w.name << ": FMIN never reached";
-      HIL_CHECK(c, (safe_s) <= (w.duration_s + period_ms / 1000)) << "[" << (safe_s) << " vs " << (w.duration_s + period_ms / 1000) << "] " << w.name << ": FMIN not reached within the fault";
+      HIL_CHECK(c, safe_s >= 0.0) << w.name << ": FMIN never reached";
+      HIL_CHECK(c, safe_s <= w.duration_s + period_ms / 1000) << w.name << ": FMIN only after " << safe_s << " s";
     }
     if (w.ramp == Ramp::kContinuous) {
       // Hold, then the ramp from the override at detection down to FMIN.
@@ -518,14 +519,16 @@ double run_scenario(const fs::path& dir, const fs::path& config, const std::stri
           << " ms (override " << cmd_at_detect << " % at detection)";
     }
     if (w.duration_s > 0.5) {  // longer than fault_feed_hold_s: the feed is stopped
-      HIL_CHECK(c, (hold_s) >= (0.0)) << "[" << (hold_s) << " vs " << (0.0) << "] " << w.name << ": no feed hold";
+      HIL_CHECK(c, hold_s >= 0.0) << w.name << ": no feed hold";
     }
-    HIL_CHECK(c, (recovered_s) >= (0.0)) << "[" << (recovered_s) << " vs " << (0.0) << "] " << w.name << " did not recover";
+    HIL_CHECK(c, recovered_s >= 0.0) << w.name << " did not recover";
     // fault_recover_s of good signal once the bus is good, plus the settling
     // allowance; in the VM also the peer's longest stall.
-    HIL_CHECK(c, (recovered_after_ms) <= ((kFaultRecoverS + kSettleS) * 1000 + 2 * period_ms + (on_can_host ? 1.0 : peer_stall_ms))) << "[" << (recovered_after_ms) << " vs " << ((kFaultRecoverS + kSettleS) * 1000 + 2 * period_ms + (on_can_host ? 1.0 : peer_stall_ms)) << "] "
-        << w.name;
-    HIL_CHECK(c, (control_s) >= (0.0)) << "[" << (control_s) << " vs " << (0.0) << "] " << w.name << ": not back in control before the next fault";
+    const double recover_limit_ms =
+        (kFaultRecoverS + kSettleS) * 1000 + 2 * period_ms + (on_can_host ? 1.0 : peer_stall_ms);
+    HIL_CHECK(c, recovered_after_ms <= recover_limit_ms)
+        << w.name << " recovered " << recovered_after_ms << " ms after its end, bound " << recover_limit_ms << " ms";
+    HIL_CHECK(c, control_s >= 0.0) << w.name << ": not back in control before the next fault";
   }
   return stall;
 }
