@@ -64,6 +64,7 @@ constexpr double kFminPct = 40.0;      // shipped
 constexpr double kFaultHoldS = 0.02;   // shipped
 constexpr double kFaultRampPctPerS = 200.0;
 constexpr double kFaultRecoverS = 0.05;
+constexpr double kFaultFeedHoldS = 0.5;
 
 // The peer's schedule (s after its start).
 constexpr double kSettledNominal[2] = {3.0, 4.0};
@@ -93,7 +94,9 @@ std::vector<Window> fault_windows() {
       {"frozen counter", "freeze-counter", 11.8, 0.3, kNextFrameMs, Ramp::kContinuous},
       {"out of range (7000 N)", "out-of-range", 13.1, 0.3, kNextFrameMs, Ramp::kContinuous},
       {"babble 0x110 20/ms", "babble,id=0x110,rate=20", 14.4, 0.3, kNextFrameMs, Ramp::kContinuous},
-      {"drop 90 %", "drop,share=0.9", 15.7, 0.4, kForceTimeoutMs, Ramp::kIntermittent},
+      // The delivered 10 % are rejected (their counter jumped); a cycle without
+      // a frame is no bad cycle and pauses the ramp: FMIN takes about 3x longer.
+      {"drop 90 %", "drop,share=0.9", 15.7, 0.6, kForceTimeoutMs, Ramp::kIntermittent},
       {"delay 50 ms", "delay,delay=0.05", 17.0, 0.3, kForceTimeoutMs, Ramp::kOnset},
       {"gateway silent", "silent,node=gateway", 18.3, 0.3, kStatusTimeoutMs, Ramp::kContinuous},
   };
@@ -518,7 +521,9 @@ double run_scenario(const fs::path& dir, const fs::path& config, const std::stri
           << w.name << ": FMIN after " << (safe_s - detect_s) * 1000 << " ms from detection, bound " << limit_ms
           << " ms (override " << cmd_at_detect << " % at detection)";
     }
-    if (w.duration_s > 0.5) {  // longer than fault_feed_hold_s: the feed is stopped
+    // Bad in every cycle for longer than fault_feed_hold_s: the feed is stopped
+    // (the supervisor's fault time counts bad cycles only).
+    if (w.ramp == Ramp::kContinuous && w.duration_s > kFaultFeedHoldS) {
       HIL_CHECK(c, hold_s >= 0.0) << w.name << ": no feed hold";
     }
     HIL_CHECK(c, recovered_s >= 0.0) << w.name << " did not recover";
