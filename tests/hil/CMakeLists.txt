@@ -45,7 +45,7 @@ set_tests_properties(hil.runner_host_mode PROPERTIES LABELS hil TIMEOUT 300
 # frames reach it, candump sees its commands, it regulates, and every fault
 # kind is detected, reacted to safely, published and recovered from.
 add_executable(hil_daemon_canpeer daemon_canpeer_test.cpp)
-target_link_libraries(hil_daemon_canpeer PRIVATE cncfnn_hal_socketcan cncfnn_core cncfnn_lcmtypes Threads::Threads
+target_link_libraries(hil_daemon_canpeer PRIVATE cncfnn_daemon_config cncfnn_hal_socketcan cncfnn_core cncfnn_lcmtypes Threads::Threads
                       GTest::gtest_main)
 target_include_directories(hil_daemon_canpeer PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(hil_daemon_canpeer PRIVATE CNCFNN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

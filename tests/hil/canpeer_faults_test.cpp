@@ -237,7 +237,8 @@ double run_fault_scenario(test::Checks& checks) {
                 w.name, detect_s * 1000, w.limit_ms, recover_s * 1000, seen, rises, max_gap_ms);
     const double limit_ms = w.limit_ms + (on_can_host ? 0.0 : max_gap_ms) + slack_ms;
     HIL_CHECK(checks, detect_s >= 0.0) << w.name << " not detected";
-    HIL_CHECK(checks, detect_s * 1000 <= limit_ms) << w.name << " after " << detect_s * 1000 << " ms, bound " << limit_ms;
+    HIL_CHECK(checks, detect_s * 1000 <= limit_ms)
+        << w.name << " after " << detect_s * 1000 << " ms, bound " << limit_ms;
     HIL_CHECK(checks, recover_s >= 0.0) << w.name << " did not recover";
     HIL_CHECK(checks, recover_s <= 0.200) << w.name << " recovered after " << recover_s << " s";
     HIL_CHECK(checks, rises == 0) << w.name << ": override rose " << rises << " times during the fault";

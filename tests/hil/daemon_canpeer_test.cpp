@@ -5,11 +5,12 @@
 //  - the daemon (socketcan backends, FNN controller learning online) regulates
 //    the peer's cut to the reference, before and inside a depth step;
 //  - each injected fault is detected within its timeout + 2 loop periods
-//    (+ the emulation's own stalls in the VM), the override never rises from
-//    detection to recovery, the supervisor's reaction happens (hold, ramp to
-//    FMIN, feed hold when it persists) and is published on CNCFNN_EVENT, and
-//    the loop returns to control when the bus is good again.
+//    (+ the emulation's own stalls in the VM), the override never rises in
+//    the fault mode, the supervisor's reaction happens (hold, ramp to FMIN,
+//    feed hold when it persists) and is published on CNCFNN_EVENT, and the
+//    loop returns to control when the bus is good again.
 // Prints the measured times (HIL-DAEMON lines, the table in docs/can-protocol.md).
+// An attempt that fails while the VM was starved is repeated once (hil_checks.hpp).
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -28,6 +29,7 @@
 #include <vector>
 
 #include "core/safety_supervisor.hpp"
+#include "daemon/daemon_config.hpp"
 #include "hal/can_protocol.hpp"
 #include "hal/hal_status.hpp"
 #include "hal/monotonic_clock.hpp"
@@ -59,12 +61,14 @@ constexpr double kStaleTimeoutS = 0.020;
 // bad frame reaches the daemon within one step.
 constexpr int kPeerStepUs = 4000;
 constexpr double kNextFrameMs = kPeerStepUs / 1000.0;
-constexpr double kReferenceN = 750.0;  // shipped
-constexpr double kFminPct = 40.0;      // shipped
-constexpr double kFaultHoldS = 0.02;   // shipped
-constexpr double kFaultRampPctPerS = 200.0;
-constexpr double kFaultRecoverS = 0.05;
-constexpr double kFaultFeedHoldS = 0.5;
+
+// The shipped configuration: the reference and the supervisor's limits and
+// times the checks are stated against.
+const daemon::DaemonConfig& shipped() {
+  static const daemon::DaemonConfig c =
+      daemon::load_daemon_config((fs::path(CNCFNN_SOURCE_DIR) / "config" / "cncfnnd.yaml").string());
+  return c;
+}
 
 // The peer's schedule (s after its start).
 constexpr double kSettledNominal[2] = {3.0, 4.0};
@@ -138,8 +142,10 @@ class DaemonOverCan : public ::testing::Test {
     c = replace_once(c, "  cpu: 1 ", "  cpu: -1 ");
     c = replace_once(c, "  force_source: emulated ", "  force_source: socketcan ");
     c = replace_once(c, "  cnc: sim_fanuc ", "  cnc: socketcan ");
-    c = replace_once(c, "    force_timeout_us: 5000\n", "    force_timeout_us: " + std::to_string(kForceTimeoutMs * 1000) + "\n");
-    c = replace_once(c, "    status_timeout_us: 20000\n", "    status_timeout_us: " + std::to_string(kStatusTimeoutMs * 1000) + "\n");
+    c = replace_once(c, "    force_timeout_us: 5000\n",
+                     "    force_timeout_us: " + std::to_string(kForceTimeoutMs * 1000) + "\n");
+    c = replace_once(c, "    status_timeout_us: 20000\n",
+                     "    status_timeout_us: " + std::to_string(kStatusTimeoutMs * 1000) + "\n");
     c = replace_once(c, "  stale_timeout_s: 0.005\n", "  stale_timeout_s: " + std::to_string(kStaleTimeoutS) + "\n");
     c = replace_once(c, "\"udpm://239.255.76.67:7667?ttl=0\"", "\"" + url_ + "\"");
     config_ = dir_ / "cncfnnd.yaml";
@@ -181,6 +187,8 @@ double run_scenario(const fs::path& dir, const fs::path& config, const std::stri
   const bool on_can_host = mode_env != nullptr && std::string(mode_env) == "host";
   double stall = 0.0;
   const std::string n = std::to_string(attempt);
+  const double reference_n = shipped().controller.reference_n;
+  const core::SafetySupervisorConfig& sup = shipped().supervisor;
   LcmCapture cap(url + "&recv_buf_size=4194304");
   if (!cap.good()) {
     HIL_CHECK(c, false) << "LCM at " << url << " (multicast route on lo?)";
@@ -291,7 +299,8 @@ double run_scenario(const fs::path& dir, const fs::path& config, const std::stri
 
   if (const char* out = std::getenv("CNCFNN_HIL_OUT"); out != nullptr && std::getenv("CNCFNN_HIL_DEBUG") != nullptr) {
     std::ofstream csv(fs::path(out) / ("daemon-status-" + n + ".csv"));
-    csv << "t_s,cycle,mode,force_n,force_raw_n,override_cmd_pct,applied_pct,feed_hold,supervisor_flags,sensor_faults,samples\n";
+    csv << "t_s,cycle,mode,force_n,force_raw_n,override_cmd_pct,applied_pct,feed_hold,supervisor_flags,"
+           "sensor_faults,samples\n";
     for (const auto& x : st) {
       const auto& m = x.msg;
       csv << static_cast<double>(m.t_ns - t0) / kS << ',' << m.cycle << ',' << int(m.mode) << ',' << m.force_n << ','
@@ -378,7 +387,7 @@ double run_scenario(const fs::path& dir, const fs::path& config, const std::stri
   std::printf("HIL-DAEMON regulation: mean tooth-peak force %.1f N (%d statuses in control, mean override %.1f %%) "
               "at %.0f-%.0f s, %.1f N (%d, %.1f %%) at %.0f-%.0f s with the depth x1.5; reference %.0f N\n",
               f_nominal, n_nominal, n_nominal ? ovr_nominal / n_nominal : 0.0, kSettledNominal[0], kSettledNominal[1],
-              f_deep, n_deep, n_deep ? ovr_deep / n_deep : 0.0, kSettledDeep[0], kSettledDeep[1], kReferenceN);
+              f_deep, n_deep, n_deep ? ovr_deep / n_deep : 0.0, kSettledDeep[0], kSettledDeep[1], reference_n);
   // In the VM the loop loses cycles to the host's load (overruns) and the
   // emulation's stalls show as short stale episodes: a quarter of the cycles
   // in control is required there, and +-10 % (the emulated backend's own
@@ -388,8 +397,8 @@ double run_scenario(const fs::path& dir, const fs::path& config, const std::stri
   const double tolerance = on_can_host ? 0.05 : 0.10;
   HIL_CHECK(c, n_nominal > min_in_control) << "only " << n_nominal << " statuses in control while settled";
   HIL_CHECK(c, n_deep > min_in_control) << "only " << n_deep << " statuses in control in the depth step";
-  HIL_CHECK(c, std::abs(f_nominal - kReferenceN) <= tolerance * kReferenceN) << "nominal depth: " << f_nominal << " N";
-  HIL_CHECK(c, std::abs(f_deep - kReferenceN) <= tolerance * kReferenceN) << "depth step: " << f_deep << " N";
+  HIL_CHECK(c, std::abs(f_nominal - reference_n) <= tolerance * reference_n) << "nominal depth: " << f_nominal << " N";
+  HIL_CHECK(c, std::abs(f_deep - reference_n) <= tolerance * reference_n) << "depth step: " << f_deep << " N";
 
   // --- Each fault. The supervisor's fault episodes (runs of statuses in the
   // sensor-fault mode) that begin in the window or within kSettleS after it
@@ -432,7 +441,7 @@ double run_scenario(const fs::path& dir, const fs::path& config, const std::stri
         detect_s = t - w.start_s;
         cmd_at_detect = s.override_cmd_pct;
       }
-      if (detect_s >= 0 && safe_s < 0 && s.override_cmd_pct <= kFminPct) safe_s = t - w.start_s;
+      if (detect_s >= 0 && safe_s < 0 && s.override_cmd_pct <= sup.override_min_pct) safe_s = t - w.start_s;
       if (detect_s >= 0 && hold_s < 0 && s.feed_hold) hold_s = t - w.start_s;
       if (faulted && prev_cmd >= 0 && s.override_cmd_pct > prev_cmd) {
         if (rises++ == 0) {
@@ -496,8 +505,11 @@ double run_scenario(const fs::path& dir, const fs::path& config, const std::stri
     const double bound_ms = w.timeout_ms + 2 * period_ms;
     const double slack_ms = on_can_host ? 1.0 : stall_ms + peer_stall_ms + 5.0;
     const double recovered_after_ms = (recovered_s - end_s) * 1000;  // < 0: cleared inside the window (delay)
-    auto ms = [](double t) { return t >= 0 ? std::to_string(static_cast<int>(std::lround(t * 1000))) + " ms" : std::string("-"); };
-    std::printf("HIL-DAEMON | %s | %.1f ms (%.0f + slack %.1f) | %s | %s | %.0f ms | %.0f ms | %s | %s | %d |\n", w.name,
+    auto ms = [](double t) {
+      return t >= 0 ? std::to_string(static_cast<int>(std::lround(t * 1000))) + " ms" : std::string("-");
+    };
+    std::printf("HIL-DAEMON | %s | %.1f ms (%.0f + slack %.1f) | %s | %s | %.0f ms | %.0f ms | %s | %s | %d |\n",
+                w.name,
                 detect_s * 1000, bound_ms, slack_ms, ms(safe_s).c_str(), ms(hold_s).c_str(), recovered_after_ms,
                 control_s >= 0 ? (control_s - end_s) * 1000 : -1.0, flag_names.c_str(), kinds.c_str(),
                 other_episodes);
@@ -505,7 +517,8 @@ double run_scenario(const fs::path& dir, const fs::path& config, const std::stri
     HIL_CHECK(c, detect_s >= 0.0) << w.name << " not detected";
     HIL_CHECK(c, detect_s * 1000 <= bound_ms + slack_ms)
         << w.name << " detected after " << detect_s * 1000 << " ms, bound " << bound_ms + slack_ms << " ms";
-    HIL_CHECK(c, rises == 0) << w.name << ": the override rose " << rises << " times in the fault mode, first: " << first_rise;
+    HIL_CHECK(c, rises == 0) << w.name << ": the override rose " << rises << " times in the fault mode, first: "
+                             << first_rise;
     HIL_CHECK(c, ev_sensor) << w.name << ": no sensor event on LCM (" << kinds << ")";
     HIL_CHECK(c, ev_reaction) << w.name << ": no fault_hold/fault_ramp event on LCM (" << kinds << ")";
     HIL_CHECK(c, ev_recovered) << w.name << ": no fault_recovered event on LCM (" << kinds << ")";
@@ -515,7 +528,8 @@ double run_scenario(const fs::path& dir, const fs::path& config, const std::stri
     }
     if (w.ramp == Ramp::kContinuous) {
       // Hold, then the ramp from the override at detection down to FMIN.
-      const double ramp_ms = kFaultHoldS * 1000 + std::max(0.0, cmd_at_detect - kFminPct) / kFaultRampPctPerS * 1000;
+      const double ramp_ms = sup.fault_hold_s * 1000 +
+                             std::max(0.0, cmd_at_detect - sup.override_min_pct) / sup.fault_ramp_pct_per_s * 1000;
       const double limit_ms = ramp_ms + 2 * period_ms + (on_can_host ? 1.0 : ramp_stall_ms + peer_stall_ms + 20.0);
       HIL_CHECK(c, (safe_s - detect_s) * 1000 <= limit_ms)
           << w.name << ": FMIN after " << (safe_s - detect_s) * 1000 << " ms from detection, bound " << limit_ms
@@ -523,14 +537,14 @@ double run_scenario(const fs::path& dir, const fs::path& config, const std::stri
     }
     // Bad in every cycle for longer than fault_feed_hold_s: the feed is stopped
     // (the supervisor's fault time counts bad cycles only).
-    if (w.ramp == Ramp::kContinuous && w.duration_s > kFaultFeedHoldS) {
+    if (w.ramp == Ramp::kContinuous && w.duration_s > sup.fault_feed_hold_s) {
       HIL_CHECK(c, hold_s >= 0.0) << w.name << ": no feed hold";
     }
     HIL_CHECK(c, recovered_s >= 0.0) << w.name << " did not recover";
     // fault_recover_s of good signal once the bus is good, plus the settling
     // allowance; in the VM also the peer's longest stall.
     const double recover_limit_ms =
-        (kFaultRecoverS + kSettleS) * 1000 + 2 * period_ms + (on_can_host ? 1.0 : peer_stall_ms);
+        (sup.fault_recover_s + kSettleS) * 1000 + 2 * period_ms + (on_can_host ? 1.0 : peer_stall_ms);
     HIL_CHECK(c, recovered_after_ms <= recover_limit_ms)
         << w.name << " recovered " << recovered_after_ms << " ms after its end, bound " << recover_limit_ms << " ms";
     HIL_CHECK(c, control_s >= 0.0) << w.name << ": not back in control before the next fault";
