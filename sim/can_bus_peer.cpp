@@ -25,10 +25,13 @@ std::int64_t to_ns(double s) { return static_cast<std::int64_t>(std::llround(s *
 
 // ----------------------------------------------------------- ProfilePlant
 ProfilePlant::ProfilePlant(const Params& p)
-    : p_(p), dead_time_(static_cast<std::size_t>(std::max(1.0, std::round(p.drive_dead_time_s * 1000.0))), 0.0) {
+    : p_(p),
+      dead_time_(static_cast<std::size_t>(std::max(1.0, std::round(p.drive_dead_time_s * 1000.0))), 0.0),
+      rng_(p.seed) {
   if (!(p.pmc_scan_s > 0.0) || !(p.drive_time_constant_s > 0.0) || !(p.drive_dead_time_s >= 0.0)) {
     throw std::invalid_argument("ProfilePlant: pmc_scan_s and drive_time_constant_s must be > 0, dead time >= 0");
   }
+  if (!(p.noise_n >= 0.0)) throw std::invalid_argument("ProfilePlant: noise_n must be >= 0");
 }
 
 void ProfilePlant::command(int override_pct, bool feed_hold) noexcept {
@@ -51,6 +54,7 @@ void ProfilePlant::advance_to(std::int64_t t_ns) noexcept {
     dead_index_ = (dead_index_ + 1) % dead_time_.size();
     const double alpha = 1.0 - std::exp(-0.001 / p_.drive_time_constant_s);
     feed_ += alpha * (delayed - feed_);
+    if (p_.noise_n > 0.0) noise_x_n_ = p_.noise_n * noise_(rng_);
   }
 }
 
@@ -62,6 +66,7 @@ void ProfilePlant::force_n(double& fx, double& fy, double& fz) const noexcept {
   fx = mean * ripple;
   fy = 0.5 * fx;
   fz = 0.3 * fx;
+  fx += noise_x_n_;
 }
 
 // ----------------------------------------------------------- MachinePlant
@@ -240,10 +245,12 @@ void CanBusPeer::flush_delayed(std::int64_t t_ns) noexcept {
 }
 
 void CanBusPeer::step(std::int64_t t_ns) noexcept {
-  if (last_step_ns_ >= 0) stats_.max_step_gap_ns = std::max(stats_.max_step_gap_ns, t_ns - last_step_ns_);
+  const std::int64_t step_ns = last_step_ns_ >= 0 ? t_ns - last_step_ns_ : kNsPerMs;
+  if (last_step_ns_ >= 0) stats_.max_step_gap_ns = std::max(stats_.max_step_gap_ns, step_ns);
   last_step_ns_ = t_ns;
+  // Babble is a rate per ms: a longer step sends more (at most 8 ms worth after a stall).
+  const std::int64_t babble_ms = std::clamp<std::int64_t>((step_ns + kNsPerMs / 2) / kNsPerMs, 1, 8);
   receive_commands(t_ns);
-  plant_.advance_to(t_ns);
   flush_delayed(t_ns);
   const FaultWindow* dyn_fault = active_fault(PeerNode::kDynamometer, t_ns);
   const FaultWindow* gw_fault = active_fault(PeerNode::kGateway, t_ns);
@@ -259,6 +266,10 @@ void CanBusPeer::step(std::int64_t t_ns) noexcept {
     force_index_ = due - kMaxForceBurst;
   }
   for (; force_index_ < due; ++force_index_) {
+    // Each sample at its own time: with steps longer than the sample period
+    // (or after a stall) the samples of one step differ.
+    plant_.advance_to(std::min(t_ns, static_cast<std::int64_t>(static_cast<double>(force_index_ + 1) * kNsPerS /
+                                                               config_.force_rate_hz)));
     can::ForcePayload p;
     plant_.force_n(p.fx_n, p.fy_n, p.fz_n);
     p.amplifier_overload = plant_.overload();
@@ -267,6 +278,7 @@ void CanBusPeer::step(std::int64_t t_ns) noexcept {
     ++stats_.force_sent;
     if (!dyn_frozen) force_counter_ = can::next_counter(force_counter_);
   }
+  plant_.advance_to(t_ns);
   if (t_ns >= next_status_ns_) {
     next_status_ns_ = std::max(next_status_ns_ + to_ns(config_.status_period_s), t_ns);
     can::StatusPayload s;
@@ -300,7 +312,7 @@ void CanBusPeer::step(std::int64_t t_ns) noexcept {
   }
   for (const FaultWindow* f : {dyn_fault, gw_fault}) {
     if (!f || f->kind != PeerFault::kBabble) continue;
-    for (int i = 0; i < f->babble_frames_per_ms; ++i) {
+    for (std::int64_t i = 0; i < f->babble_frames_per_ms * babble_ms; ++i) {
       can::Frame b;
       b.id = f->babble_id;
       b.dlc = 8;

@@ -22,23 +22,19 @@
 #include <string>
 #include <vector>
 
+#include "hal/monotonic_clock.hpp"
 #include "sim/can_bus_peer.hpp"
 #include "sim/scenario.hpp"
 
 namespace {
 
+using cncfnn::hal::monotonic_ns;
 using cncfnn::sim::FaultWindow;
 using cncfnn::sim::PeerFault;
 using cncfnn::sim::PeerNode;
 
 std::atomic<bool> g_stop{false};
 void on_signal(int) { g_stop = true; }
-
-std::int64_t monotonic_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
-}
 
 // "KIND,key=value,..." -> FaultWindow; throws with the offending text.
 FaultWindow parse_fault(const std::string& spec) {
@@ -119,6 +115,10 @@ int main(int argc, char** argv) {
   app.add_option("--status-period", config.status_period_s, "s between CNC status frames")->capture_default_str();
   app.add_option("--seed", config.seed, "random seed (drop fault, babble)")->capture_default_str();
   app.add_option("--fault", fault_specs, "KIND,start=S,duration=S[,node=dynamometer|gateway][,share=][,delay=][,id=][,rate=]");
+  int step_us = 1000;
+  app.add_option("--step-us", step_us, "step period in us (force frames still go out at --force-rate)")
+      ->check(CLI::Range(100, 10000))
+      ->capture_default_str();
   app.add_option("--rt-priority", rt_priority, "SCHED_FIFO priority (0 = normal scheduling)")->capture_default_str();
   app.add_option("--start-at-ns", start_at_ns,
                  "CLOCK_MONOTONIC time (ns) that is t = 0 of the fault schedule (default: now); lets a test share the clock");
@@ -139,6 +139,7 @@ int main(int argc, char** argv) {
   app.add_option("--depth-step-end", plant_params.depth_step_end_s, "s")->capture_default_str();
   app.add_option("--depth-step-factor", plant_params.depth_step_factor, "force factor in the step")->capture_default_str();
   app.add_option("--tooth-hz", plant_params.tooth_frequency_hz, "tooth-passing frequency, Hz")->capture_default_str();
+  app.add_option("--noise", plant_params.noise_n, "profile plant: rms measurement noise on Fx, N")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   path_start_given = start_opt->count() > 0;
 
@@ -147,6 +148,7 @@ int main(int argc, char** argv) {
     for (const auto& s : fault_specs) faults.push_back(parse_fault(s));
     std::unique_ptr<cncfnn::sim::PeerPlant> plant;
     if (plant_kind == "profile") {
+      plant_params.seed = config.seed;
       plant = std::make_unique<cncfnn::sim::ProfilePlant>(plant_params);
     } else {
       cncfnn::sim::Scenario scenario =
@@ -180,7 +182,7 @@ int main(int argc, char** argv) {
       const std::int64_t t = monotonic_ns() - start;
       if (duration_s > 0.0 && t >= static_cast<std::int64_t>(duration_s * 1e9)) break;
       peer.step(t);
-      next.tv_nsec += 1000000;
+      next.tv_nsec += static_cast<long>(step_us) * 1000;
       if (next.tv_nsec >= 1000000000) {
         next.tv_nsec -= 1000000000;
         ++next.tv_sec;

@@ -122,6 +122,22 @@ TEST(CanPeer, DropWindowDropsAboutTheShare) {
   EXPECT_NEAR(share, 0.3, 0.03);
 }
 
+TEST(CanPeer, BabbleRateIsPerMillisecondWhateverTheStepPeriod) {
+  // 4 ms steps through a 0.4 s window at 20 frames/ms: steps at 4..396 ms are
+  // in it, the first counts as 1 ms (no step before it), the others as 4 ms.
+  ProfilePlant plant(ProfilePlant::Params{});
+  FaultWindow w;
+  w.kind = PeerFault::kBabble;
+  w.start_s = 0.0;
+  w.duration_s = 0.4;
+  w.babble_frames_per_ms = 20;
+  CanBusPeer peer(peer_config(), plant, {w});
+  for (std::int64_t t = 4; t <= 400; t += 4) peer.step(t * kMs);
+  EXPECT_EQ(peer.stats().babble_sent, 20u * (1u + 4u * 98u));
+  EXPECT_EQ(peer.stats().force_sent, 400u);
+  EXPECT_EQ(peer.stats().max_step_gap_ns, 4 * kMs);
+}
+
 TEST(CanPeer, BadFaultWindowIsRejectedWithItsIndex) {
   ProfilePlant plant(ProfilePlant::Params{});
   FaultWindow w;
@@ -142,6 +158,28 @@ TEST(CanPeer, BadBusConfigIsRejectedByTheSameValidation) {
   CanPeerConfig c = peer_config();
   c.bus.force_id = 0x900;
   EXPECT_THROW(CanBusPeer(c, plant, {}), std::invalid_argument);
+}
+
+TEST(CanPeerPlant, MeasurementNoiseHasTheConfiguredRmsAndIsOffByDefault) {
+  // Feed hold from the start: the feed stays 0, so Fx is the noise alone.
+  for (const double rms : {0.0, 2.0}) {
+    ProfilePlant::Params p;
+    p.noise_n = rms;
+    ProfilePlant plant(p);
+    plant.command(100, true);
+    double sum2 = 0.0;
+    const int n = 20000;
+    for (int i = 1; i <= n; ++i) {
+      plant.advance_to(static_cast<std::int64_t>(i) * kMs);
+      double fx = 0, fy = 0, fz = 0;
+      plant.force_n(fx, fy, fz);
+      sum2 += fx * fx;
+    }
+    EXPECT_NEAR(std::sqrt(sum2 / n), rms, 0.05 * rms + 1e-12);
+  }
+  ProfilePlant::Params bad;
+  bad.noise_n = -1.0;
+  EXPECT_THROW(ProfilePlant{bad}, std::invalid_argument);
 }
 
 }  // namespace

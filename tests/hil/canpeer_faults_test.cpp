@@ -4,14 +4,11 @@
 // detected, the override never rises while the data is bad, and the stream
 // recovers. Prints the measured detection and recovery times (HIL-TIMING).
 //
-// Until the daemon (issue 4) is on main this loop stands in for it; it uses
-// the same HAL objects the daemon will.
+// This tests the HAL objects in a loop of its own; cncfnnd itself over the
+// bus is tests/hil/daemon_canpeer_test.cpp.
 
 #include <gtest/gtest.h>
-#include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
-#include <unistd.h>
 #include <time.h>
 
 #include <algorithm>
@@ -23,8 +20,8 @@
 
 #include "hal/socketcan_cnc_interface.hpp"
 #include "hal/socketcan_force_source.hpp"
-
-extern char** environ;
+#include "tests/hil/hil_checks.hpp"
+#include "tests/hil/peer_process.hpp"
 
 namespace cncfnn::hal {
 namespace {
@@ -59,47 +56,12 @@ struct Cycle {
   double fx_n;
 };
 
-struct Peer {
-  pid_t pid = -1;
-  int out_fd = -1;  // the peer's stdout (its counters at exit)
-};
+using test::finish_peer;
+using test::spawn_peer;
 
-Peer spawn_peer(const std::vector<std::string>& args) {
-  std::vector<char*> argv;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  int fds[2];
-  if (pipe(fds) != 0) return {};
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_adddup2(&actions, fds[1], STDOUT_FILENO);
-  posix_spawn_file_actions_addclose(&actions, fds[0]);
-  Peer p;
-  if (posix_spawn(&p.pid, argv[0], &actions, nullptr, argv.data(), environ) != 0) p.pid = -1;
-  posix_spawn_file_actions_destroy(&actions);
-  close(fds[1]);
-  p.out_fd = fds[0];
-  return p;
-}
-
-// Waits for the peer, echoes its output, returns its exit status and its
-// longest stall (max_step_gap_ms) in `stall_ms`.
-int finish_peer(const Peer& p, double& stall_ms) {
-  std::string out;
-  char buf[512];
-  for (ssize_t n; (n = read(p.out_fd, buf, sizeof buf)) > 0;) out.append(buf, static_cast<std::size_t>(n));
-  close(p.out_fd);
-  int wstatus = 0;
-  waitpid(p.pid, &wstatus, 0);
-  std::printf("%s", out.c_str());
-  stall_ms = -1.0;
-  if (const auto at = out.find("max_step_gap_ms="); at != std::string::npos) {
-    stall_ms = std::stod(out.substr(at + 16));
-  }
-  return wstatus;
-}
-
-TEST(CanPeerHil, LoopRegulatesAndEveryInjectedFaultIsDetectedAndRecovered) {
+// One attempt; returns the longest stall of the emulation seen (loop or peer), ms.
+double run_fault_scenario(test::Checks& checks) {
+  double stall = 0.0;
   SocketCanConfig cfg;
   cfg.interface = "vcan0";
   // Faults one after another, 0.9 s apart, after 5 s of regulation through the
@@ -131,8 +93,11 @@ TEST(CanPeerHil, LoopRegulatesAndEveryInjectedFaultIsDetectedAndRecovered) {
     args.push_back("--fault");
     args.push_back(w.spec + ",start=" + std::to_string(w.start_s) + ",duration=" + std::to_string(w.duration_s));
   }
-  const Peer peer = spawn_peer(args);
-  ASSERT_GT(peer.pid, 0) << "could not start " << CNCFNN_CANPEER_PATH;
+  const test::PeerProcess peer = spawn_peer(args);
+  if (!(peer.pid > 0)) {
+    HIL_CHECK(checks, false) << "could not start " << CNCFNN_CANPEER_PATH;
+    return stall;
+  }
 
   timespec next{};
   next.tv_sec = static_cast<time_t>(t0 / kS);
@@ -184,8 +149,13 @@ TEST(CanPeerHil, LoopRegulatesAndEveryInjectedFaultIsDetectedAndRecovered) {
   cnc.deactivate();
   double peer_stall_ms = 0.0;
   const int wstatus = finish_peer(peer, peer_stall_ms);
-  EXPECT_TRUE(WIFEXITED(wstatus) && WEXITSTATUS(wstatus) == 0) << "peer exit status " << wstatus;
-  ASSERT_GE(peer_stall_ms, 0.0) << "the peer did not report its stalls";
+  HIL_CHECK(checks, WIFEXITED(wstatus) && WEXITSTATUS(wstatus) == 0) << "peer exit status " << wstatus;
+  stall = peer_stall_ms;
+  for (std::size_t i = 1; i < log.size(); ++i) stall = std::max(stall, (log[i].t_s - log[i - 1].t_s) * 1000);
+  if (!(peer_stall_ms >= 0.0)) {
+    HIL_CHECK(checks, false) << "the peer did not report its stalls";
+    return stall;
+  }
 
   auto mean_force = [&](double a, double b) {
     double s = 0;
@@ -205,8 +175,8 @@ TEST(CanPeerHil, LoopRegulatesAndEveryInjectedFaultIsDetectedAndRecovered) {
               "depth doubled at 2 s)\n", before_step, in_step, kReferenceN);
   // Loop stalls under emulation disturb the regulation: 15 % there, 5 % on a CAN host.
   const double tolerance = (mode && std::string(mode) == "host") ? 0.05 : 0.15;
-  EXPECT_NEAR(before_step, kReferenceN, tolerance * kReferenceN);
-  EXPECT_NEAR(in_step, kReferenceN, tolerance * kReferenceN);
+  HIL_CHECK(checks, std::abs(before_step - kReferenceN) <= tolerance * kReferenceN) << before_step << " N";
+  HIL_CHECK(checks, std::abs(in_step - kReferenceN) <= tolerance * kReferenceN) << in_step << " N";
 
   if (std::getenv("CNCFNN_HIL_DEBUG")) {
     Status last = Status::kOk;
@@ -265,11 +235,13 @@ TEST(CanPeerHil, LoopRegulatesAndEveryInjectedFaultIsDetectedAndRecovered) {
     std::printf("HIL-TIMING fault %-15s detected after %6.1f ms (bound %3.0f + slack), recovered %6.1f ms after "
                 "it ended, flags 0x%03x, override rises while faulted: %d, loop stall before detection %.1f ms\n",
                 w.name, detect_s * 1000, w.limit_ms, recover_s * 1000, seen, rises, max_gap_ms);
-    EXPECT_GE(detect_s, 0.0) << w.name << " not detected";
-    EXPECT_LE(detect_s * 1000, w.limit_ms + (on_can_host ? 0.0 : max_gap_ms) + slack_ms) << w.name;
-    EXPECT_GE(recover_s, 0.0) << w.name << " did not recover";
-    EXPECT_LE(recover_s, 0.200) << w.name;
-    EXPECT_EQ(rises, 0) << w.name << ": override rose during the fault";
+    const double limit_ms = w.limit_ms + (on_can_host ? 0.0 : max_gap_ms) + slack_ms;
+    HIL_CHECK(checks, detect_s >= 0.0) << w.name << " not detected";
+    HIL_CHECK(checks, detect_s * 1000 <= limit_ms)
+        << w.name << " after " << detect_s * 1000 << " ms, bound " << limit_ms;
+    HIL_CHECK(checks, recover_s >= 0.0) << w.name << " did not recover";
+    HIL_CHECK(checks, recover_s <= 0.200) << w.name << " recovered after " << recover_s << " s";
+    HIL_CHECK(checks, rises == 0) << w.name << ": override rose " << rises << " times during the fault";
   }
   std::printf("HIL-TIMING force source: accepted %llu, rejected %llu, lost %llu, timeouts %llu, budget hits %llu\n",
               static_cast<unsigned long long>(force.stats().frames_accepted),
@@ -277,6 +249,13 @@ TEST(CanPeerHil, LoopRegulatesAndEveryInjectedFaultIsDetectedAndRecovered) {
               static_cast<unsigned long long>(force.stats().frames_lost),
               static_cast<unsigned long long>(force.stats().stream_timeouts),
               static_cast<unsigned long long>(force.stats().rx_budget_hits));
+  return stall;
+}
+
+TEST(CanPeerHil, LoopRegulatesAndEveryInjectedFaultIsDetectedAndRecovered) {
+  const char* mode = std::getenv("CNCFNN_HIL_RUN_MODE");
+  test::run_with_one_repeat_if_starved("HIL-TIMING", mode && std::string(mode) == "host", 100.0,
+                                       [](int, test::Checks& checks) { return run_fault_scenario(checks); });
 }
 
 // The peer with the simulated machine (sim::MachineModel of the paper's
@@ -292,7 +271,7 @@ TEST(CanPeerHil, MachinePlantFollowsOverrideCommandsOverTheBus) {
   const double total_s = 4.0;
   // The machine model (scenario, materials) takes a while to build in a loaded VM.
   const std::int64_t t0 = now_ns() + 1500 * kMs;
-  const Peer peer = spawn_peer({CNCFNN_CANPEER_PATH, "--plant", "machine", "--path-start-mm", "12", "--ad-scan-rate", "2000",
+  const test::PeerProcess peer = spawn_peer({CNCFNN_CANPEER_PATH, "--plant", "machine", "--path-start-mm", "12", "--ad-scan-rate", "2000",
                                  "--interface", "vcan0", "--duration", std::to_string(total_s), "--start-at-ns",
                                  std::to_string(t0)});
   ASSERT_GT(peer.pid, 0);
