@@ -29,3 +29,11 @@ target_sources(cncfnn_core PRIVATE
   robust_neuro_fuzzy_controller.cpp
 )
 target_sources(cncfnn_core PRIVATE fopdt_identification.cpp)
+# Forward kernels: the AVX2+FMA one is its own translation unit (x86-64 only),
+# chosen at run time by cpu_has_avx2_fma(); the rest of the library stays baseline.
+target_sources(cncfnn_core PRIVATE forward_kernel.cpp)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  target_sources(cncfnn_core PRIVATE gaussian_min_2x7_avx2.cpp)
+  set_source_files_properties(gaussian_min_2x7_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma;-ffp-contract=off")
+  target_compile_definitions(cncfnn_core PRIVATE CNCFNN_HAVE_AVX2_KERNEL=1)
+endif()

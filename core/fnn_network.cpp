@@ -4,11 +4,19 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
+
+#if defined(CNCFNN_HAVE_AVX2_KERNEL)
+#include "core/gaussian_min_2x7_avx2.hpp"
+#endif
 
 namespace cncfnn::core {
 
 FnnNetwork::FnnNetwork(const FnnShape& shape)
-    : shape_(shape), rules_((shape.validate(), shape.rules())), params_(shape) {
+    : shape_(shape),
+      rules_((shape.validate(), shape.rules())),
+      kernel_(best_forward_kernel(shape)),
+      params_(shape) {
   if (shape.membership == MembershipKind::kFnn5) {
     // Evaluators only; their centre, sigma and weights come from params_ on use.
     const std::vector<double> zero(kFnn5Components, 0.0);
@@ -49,6 +57,14 @@ void FnnNetwork::set_params(const FnnParams& params) {
   params_.w23 = params.w23;
 }
 
+void FnnNetwork::set_kernel(ForwardKernel kernel) {
+  if (!forward_kernel_supported(kernel, shape_)) {
+    throw std::invalid_argument("FnnNetwork: forward kernel " + std::string(to_string(kernel)) +
+                                " is not supported for this shape on this CPU");
+  }
+  kernel_ = kernel;
+}
+
 int FnnNetwork::term_of_rule(int rule, int input) const noexcept {
   return (rule / stride_[static_cast<std::size_t>(input)]) % shape_.terms;
 }
@@ -80,14 +96,29 @@ const Eigen::VectorXd& FnnNetwork::forward(const Eigen::Ref<const Eigen::VectorX
     u_(i) = clamped;
   }
   // Layers C and D. The default shape (2 inputs x 7 terms, min) gets a
-  // fixed-size kernel the compiler can unroll; the result is identical.
+  // fixed-size kernel (core/forward_kernel.hpp); the AVX2 one does E and F too.
+#if defined(CNCFNN_HAVE_AVX2_KERNEL)
+  if (kernel_ == ForwardKernel::kAvx2Fma2x7) {
+    firing_sum_ = avx2::gaussian_min_2x7(u_(0), u_(1), params_.centre.data(), params_.sigma.data(),
+                                         shape_.outputs == 1 ? params_.we.data() : nullptr,
+                                         kMinFiringSum, mu_.data(), d_.data(), p_.data(), f_.data());
+    winner_takes_all_ = !(firing_sum_ >= kMinFiringSum) || !std::isfinite(firing_sum_);
+    if (winner_takes_all_) {
+      flags_ |= kForwardFlagNoFiring;
+      fire_nearest_rule();
+    }
+    if (winner_takes_all_ || shape_.outputs != 1) consequents();
+    out_ = params_.wf.cwiseProduct(f_);
+    return out_;
+  }
+#endif
   if (shape_.membership == MembershipKind::kFnn5) {
     for (int i = 0; i < n; ++i) {
       for (int j = 0; j < shape_.terms; ++j) mu_(i, j) = fnn5_term(i, j).value(u_(i));
     }
     fire_rules();
-  } else if (n == 2 && shape_.terms == 7 && shape_.tnorm == TNorm::kMin) {
-    memberships_and_rules_fixed<7>();
+  } else if (kernel_ == ForwardKernel::kFixed2x7) {
+    memberships_and_rules_fixed<7>();  // ForwardKernel::kFixed2x7
   } else {
     for (int j = 0; j < shape_.terms; ++j) mu_.col(j) = u_;
     mu_.array() = (-((mu_.array() - params_.centre.array()) / params_.sigma.array()).square()).exp();
@@ -103,13 +134,17 @@ const Eigen::VectorXd& FnnNetwork::forward(const Eigen::Ref<const Eigen::VectorX
     p_ = d_ * (1.0 / firing_sum_);
   }
   // Layers F-G.
+  consequents();
+  out_ = params_.wf.cwiseProduct(f_);
+  return out_;
+}
+
+void FnnNetwork::consequents() noexcept {
   if (shape_.outputs == 1) {
     f_(0) = Eigen::Map<const Eigen::VectorXd>(params_.we.data(), rules_).dot(p_);
   } else {
     f_.noalias() = params_.we * p_;
   }
-  out_ = params_.wf.cwiseProduct(f_);
-  return out_;
 }
 
 template <int kTerms>

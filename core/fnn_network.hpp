@@ -32,6 +32,7 @@
 #include "core/fnn5_membership.hpp"
 #include "core/fnn_params.hpp"
 #include "core/fnn_shape.hpp"
+#include "core/forward_kernel.hpp"
 
 namespace cncfnn::core {
 
@@ -80,6 +81,12 @@ class FnnNetwork {
   [[nodiscard]] double firing_sum() const noexcept { return firing_sum_; }
   [[nodiscard]] std::uint32_t forward_flags() const noexcept { return flags_; }
 
+  /// The implementation of layers C-F in use; best_forward_kernel() at construction.
+  [[nodiscard]] ForwardKernel kernel() const noexcept { return kernel_; }
+  /// Chooses another implementation (tests, benchmarks). Throws
+  /// std::invalid_argument if `kernel` is not supported for this shape and CPU.
+  void set_kernel(ForwardKernel kernel);
+
   /// Term index of input `input` in rule `rule` (input 0 most significant).
   [[nodiscard]] int term_of_rule(int rule, int input) const noexcept;
 
@@ -87,6 +94,7 @@ class FnnNetwork {
   static constexpr int kMaxInputs = 4;
 
   void fire_rules() noexcept;
+  void consequents() noexcept;  // layer F from p_
   template <int kTerms>
   void memberships_and_rules_fixed() noexcept;
   void fire_nearest_rule() noexcept;
@@ -95,6 +103,7 @@ class FnnNetwork {
 
   FnnShape shape_;
   int rules_;
+  ForwardKernel kernel_;
   FnnParams params_;
   std::array<int, kMaxInputs> stride_{};  // rule-index stride of each input
 

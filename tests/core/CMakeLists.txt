@@ -16,3 +16,8 @@ cncfnn_add_test(test_consequent_membership SOURCES consequent_membership_test.cp
 cncfnn_add_test(test_robust_neuro_fuzzy_controller SOURCES robust_neuro_fuzzy_controller_test.cpp ${PROJECT_SOURCE_DIR}/tests/support/allocation_counter.cpp LIBS cncfnn_core)
 cncfnn_add_test(test_fopdt_identification SOURCES fopdt_identification_test.cpp LIBS cncfnn_core)
 cncfnn_add_test(test_lee_teng_allocation SOURCES lee_teng_allocation_test.cpp ${PROJECT_SOURCE_DIR}/tests/support/allocation_counter.cpp LIBS cncfnn_core)
+cncfnn_add_test(test_forward_kernel SOURCES forward_kernel_test.cpp ${PROJECT_SOURCE_DIR}/tests/support/allocation_counter.cpp LIBS cncfnn_core)
+cncfnn_add_test(test_fast_exp SOURCES fast_exp_test.cpp LIBS cncfnn_core)
+if(TARGET test_fast_exp AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  target_compile_definitions(test_fast_exp PRIVATE CNCFNN_HAVE_AVX2_KERNEL=1)
+endif()
