@@ -220,12 +220,18 @@ void FnnNetwork::backward(const Eigen::Ref<const Eigen::VectorXd>& dj_do,
   if (winner_takes_all_) return;  // p does not depend on the antecedents here
 
   // Layer E (corrected eq. 14): dJ/dd_l = (dJ/dp_l - sum_j dJ/dp_j p_j) / sum(d).
-  dp_.noalias() = params_.we.transpose() * gf_;
+  const bool fixed_2x7 = kernel_ != ForwardKernel::kGeneric;  // 2 x 7 Gaussian terms, min
+  if (fixed_2x7 && shape_.outputs == 1) {
+    dp_ = Eigen::Map<const Eigen::VectorXd>(params_.we.data(), rules_) * gf_(0);  // the gemv's products
+  } else {
+    dp_.noalias() = params_.we.transpose() * gf_;
+  }
   const double mean_dp = dp_.dot(p_);
   // Layer D: route each rule's derivative to the memberships that set it.
   dmu_.setZero();
+  if (fixed_2x7) route_min_2x7(mean_dp);
   std::array<int, kMaxInputs> idx{};
-  for (int l = 0; l < rules_; ++l) {
+  for (int l = 0; l < rules_ && !fixed_2x7; ++l) {
     const double dd = (dp_(l) - mean_dp) / firing_sum_;
     if (shape_.tnorm == TNorm::kMin) {
       // The input that set d_l; strict '<' so a tie keeps the lower input index.
@@ -284,6 +290,22 @@ void FnnNetwork::backward(const Eigen::Ref<const Eigen::VectorXd>& dj_do,
       dj_du -= g * 2.0 * r / (s * s);
     }
     grad.wa(i) = clamped_[static_cast<std::size_t>(i)] ? 0.0 : dj_du * x_used_(i);
+  }
+}
+
+void FnnNetwork::route_min_2x7(double mean_dp) noexcept {
+  // The generic loop's arithmetic in its order, without its index bookkeeping
+  // and branches: rule 7a + b's arg-min is input 1 iff mu(1, b) < mu(0, a).
+  for (int a = 0; a < 7; ++a) {
+    const double first = mu_(0, a);
+    double to_first = dmu_(0, a);
+    for (int b = 0; b < 7; ++b) {
+      const double dd = (dp_(7 * a + b) - mean_dp) / firing_sum_;
+      const bool second = mu_(1, b) < first;
+      to_first += second ? 0.0 : dd;  // + 0.0 leaves every sum that starts at +0 unchanged
+      dmu_(1, b) += second ? dd : 0.0;
+    }
+    dmu_(0, a) = to_first;
   }
 }
 

@@ -95,6 +95,7 @@ class FnnNetwork {
 
   void fire_rules() noexcept;
   void consequents() noexcept;  // layer F from p_
+  void route_min_2x7(double mean_dp) noexcept;  // backward through layer D, fixed kernels
   template <int kTerms>
   void memberships_and_rules_fixed() noexcept;
   void fire_nearest_rule() noexcept;

@@ -54,10 +54,19 @@ class RecursiveLeastSquares {
   void set_covariance(const Eigen::MatrixXd& q);
   [[nodiscard]] double initial_covariance() const noexcept { return q0_; }
 
+  /// True if update() runs the AVX2+FMA loops (core/rls_avx2.hpp); chosen at
+  /// construction when the CPU has them. Both give the same estimates to rounding.
+  [[nodiscard]] bool uses_avx2() const noexcept { return use_avx2_; }
+  /// Selects Eigen's loops (false) or the AVX2 ones (tests, benchmarks).
+  /// Throws std::invalid_argument when asking for AVX2 on a CPU without it.
+  void set_use_avx2(bool on);
+
  private:
   double q0_;
   Eigen::MatrixXd q_;  // only the lower triangle is maintained
   Eigen::VectorXd qphi_;
+  Eigen::VectorXd work_;  // scratch for the AVX2 product
+  bool use_avx2_ = false;
 };
 
 }  // namespace cncfnn::core
