@@ -20,7 +20,9 @@ RecursiveLeastSquares::RecursiveLeastSquares(int size, double initial_covariance
   }
   q_ = Eigen::MatrixXd::Identity(size, size) * q0_;
   qphi_ = Eigen::VectorXd::Zero(size);
-  work_ = Eigen::VectorXd::Zero(size);
+#if defined(CNCFNN_HAVE_AVX2_KERNEL)
+  work_ = Eigen::VectorXd::Zero(avx2::rls_work_size(size));
+#endif
   use_avx2_ = cpu_has_avx2_fma();
 }
 

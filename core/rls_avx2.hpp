@@ -4,11 +4,15 @@
 // core/rls_avx2.cpp, compiled with -mavx2 -mfma; call only when
 // cpu_has_avx2_fma() (core/forward_kernel.hpp). Declarations only (ODR: see
 // core/gaussian_min_2x7_avx2.hpp). Entries above the diagonal are never read
-// as numbers (they may hold anything) and never written.
+// as numbers (they may hold anything) and only ever written back unchanged.
 
 namespace cncfnn::core::avx2 {
 
-/// y = Q x with Q symmetric, read from its lower triangle. `work` holds n doubles.
+/// Scratch doubles symmetric_lower_times() needs for size n.
+constexpr int rls_work_size(int n) noexcept { return 2 * ((n + 3) & ~3); }
+
+/// y = Q x with Q symmetric, read from its lower triangle. `work` holds
+/// rls_work_size(n) doubles.
 void symmetric_lower_times(const double* q, int n, const double* x, double* y, double* work) noexcept;
 
 /// Lower triangle of Q <- (Q + (alpha v_j) v_i) * scale, rounded like Eigen's
