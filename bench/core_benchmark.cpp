@@ -15,6 +15,8 @@
 #include "core/combined_learner.hpp"
 #include "core/fnn_defaults.hpp"
 #include "core/fnn_network.hpp"
+#include "core/forward_kernel.hpp"
+#include "core/recursive_least_squares.hpp"
 
 namespace {
 
@@ -55,6 +57,48 @@ void BM_Forward(benchmark::State& state) {
   state.counters["rules"] = net.rules();
 }
 BENCHMARK(BM_Forward)->Arg(2)->Arg(3);
+
+/// The 49-rule forward with each kernel (core/forward_kernel.hpp): old beside new.
+void BM_ForwardKernel(benchmark::State& state) {
+  const auto kernel = static_cast<ForwardKernel>(state.range(0));
+  FnnNetwork net = make_network(2);
+  if (!forward_kernel_supported(kernel, net.shape())) {
+    state.SkipWithError("kernel not supported on this CPU");
+    return;
+  }
+  net.set_kernel(kernel);
+  InputStream in(2);
+  for (auto _ : state) benchmark::DoNotOptimize(net.forward(in.next())(0));
+  state.SetLabel(std::string(to_string(kernel)));
+}
+BENCHMARK(BM_ForwardKernel)->DenseRange(0, 2);
+
+/// One RLS update on 49 parameters: Eigen's loops (0) or the AVX2 ones (1).
+void BM_RlsUpdate(benchmark::State& state) {
+  const int n = 49;
+  const CombinedLearningConfig c;
+  RecursiveLeastSquares rls(n, c.initial_covariance);
+  if (state.range(0) == 1 && !cpu_has_avx2_fma()) {
+    state.SkipWithError("no AVX2+FMA on this CPU");
+    return;
+  }
+  rls.set_use_avx2(state.range(0) == 1);
+  FnnNetwork net = make_network(2);
+  InputStream in(2);
+  std::vector<Eigen::VectorXd> phis;  // regressors as the SN phase sees them: p of real inputs
+  for (int k = 0; k < 64; ++k) {
+    net.forward(in.next());
+    phis.push_back(net.normalized_firing());
+  }
+  Eigen::VectorXd delta(n);
+  std::size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(rls.update(phis[k++ & 63], 0.01, c.forgetting, c.max_covariance_trace, delta));
+    benchmark::DoNotOptimize(delta(0));
+  }
+  state.SetLabel(state.range(0) == 1 ? "avx2-fma" : "eigen");
+}
+BENCHMARK(BM_RlsUpdate)->DenseRange(0, 1);
 
 /// Forward on the next input, then `update` (which learning steps to take).
 template <typename Update>
@@ -207,8 +251,13 @@ int main(int argc, char** argv) {
   const double fl = get("BM_FuzzyliteProcess");
   const double fwd = get("BM_Forward/2");
   const double cl = get("BM_FullClStep/2");
-  std::printf("\nratios (49 rules, CPU time):\n");
+  const FnnNetwork net = make_network(2);
+  std::printf("\nforward kernel in use: %s; RLS loops: %s\n", std::string(to_string(net.kernel())).c_str(),
+              cpu_has_avx2_fma() ? "avx2-fma" : "eigen");
+  std::printf("ratios (49 rules, CPU time):\n");
   std::printf("  fuzzylite process / cncfnn forward       = %8.1f   (goal >= 50)\n", fl / fwd);
   std::printf("  full CL step / fuzzylite process         = %8.3f   (goal < 0.5)\n", cl / fl);
+  std::printf("  fuzzylite process / baseline x86-64 kernel (fixed-2x7) forward = %.1f\n",
+              fl / get("BM_ForwardKernel/1"));
   return 0;
 }
