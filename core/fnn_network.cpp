@@ -229,7 +229,15 @@ void FnnNetwork::backward(const Eigen::Ref<const Eigen::VectorXd>& dj_do,
   const double mean_dp = dp_.dot(p_);
   // Layer D: route each rule's derivative to the memberships that set it.
   dmu_.setZero();
+#if defined(CNCFNN_HAVE_AVX2_KERNEL)
+  if (kernel_ == ForwardKernel::kAvx2Fma2x7) {
+    avx2::route_min_2x7(mu_.data(), dp_.data(), mean_dp, firing_sum_, dmu_.data());
+  } else if (fixed_2x7) {
+    route_min_2x7(mean_dp);
+  }
+#else
   if (fixed_2x7) route_min_2x7(mean_dp);
+#endif
   std::array<int, kMaxInputs> idx{};
   for (int l = 0; l < rules_ && !fixed_2x7; ++l) {
     const double dd = (dp_(l) - mean_dp) / firing_sum_;

@@ -163,4 +163,35 @@ double gaussian_min_2x7(double u0, double u1, const double* centre, const double
   return sum;
 }
 
+void route_min_2x7(const double* mu, const double* dp, double mean_dp, double firing_sum,
+                   double* dmu) noexcept {
+  const __m256i first_three = _mm256_setr_epi64x(-1, -1, -1, 0);
+  const __m256d row_lo = _mm256_setr_pd(mu[1], mu[3], mu[5], mu[7]);  // mu(1, b)
+  const __m256d row_hi = _mm256_setr_pd(mu[9], mu[11], mu[13], 0.0);
+  const __m256d mean = splat(mean_dp);
+  const __m256d sum = splat(firing_sum);
+  __m256d second_lo = _mm256_setzero_pd(), second_hi = _mm256_setzero_pd();
+  alignas(32) double to_first[8];
+  for (int a = 0; a < 7; ++a) {
+    const __m256d first = splat(mu[2 * a]);
+    // Division is correctly rounded at any width: the same dd as scalar code.
+    const __m256d dd_lo = _mm256_div_pd(_mm256_sub_pd(_mm256_loadu_pd(dp + 7 * a), mean), sum);
+    const __m256d dd_hi = _mm256_div_pd(_mm256_sub_pd(_mm256_maskload_pd(dp + 7 * a + 4, first_three), mean), sum);
+    const __m256d is_second_lo = _mm256_cmp_pd(row_lo, first, _CMP_LT_OQ);
+    const __m256d is_second_hi = _mm256_cmp_pd(row_hi, first, _CMP_LT_OQ);
+    // Sums over a, lane by lane in the generic loop's order (unselected terms add +0).
+    second_lo = _mm256_add_pd(second_lo, _mm256_and_pd(is_second_lo, dd_lo));
+    second_hi = _mm256_add_pd(second_hi, _mm256_and_pd(is_second_hi, dd_hi));
+    _mm256_store_pd(to_first, _mm256_andnot_pd(is_second_lo, dd_lo));
+    _mm256_store_pd(to_first + 4, _mm256_andnot_pd(is_second_hi, dd_hi));
+    double s = 0.0;  // over b in order, as the generic loop adds them
+    for (int b = 0; b < 7; ++b) s += to_first[b];
+    dmu[2 * a] = s;
+  }
+  alignas(32) double second[8];
+  _mm256_store_pd(second, second_lo);
+  _mm256_store_pd(second + 4, second_hi);
+  for (int b = 0; b < 7; ++b) dmu[2 * b + 1] = second[b];
+}
+
 }  // namespace cncfnn::core::avx2

@@ -24,4 +24,12 @@ double gaussian_min_2x7(double u0, double u1, const double* centre, const double
                         const double* we0, double min_firing_sum, double* mu, double* d, double* p,
                         double* f0) noexcept;
 
+/// Backward through layers E and D of the same network: dd_l = (dp_l - mean_dp)
+/// / firing_sum goes to the membership that set rule l's minimum (input 1's
+/// term b iff mu(1, b) < mu(0, a), so a tie keeps input 0). Writes all 14 of
+/// dmu (2 x 7, column-major), with the generic path's roundings and order of
+/// summation, so the result is the same to the bit.
+void route_min_2x7(const double* mu, const double* dp, double mean_dp, double firing_sum,
+                   double* dmu) noexcept;
+
 }  // namespace cncfnn::core::avx2

@@ -20,5 +20,6 @@ cncfnn_add_test(test_forward_kernel SOURCES forward_kernel_test.cpp ${PROJECT_SO
 cncfnn_add_test(test_fast_exp SOURCES fast_exp_test.cpp LIBS cncfnn_core)
 if(TARGET test_fast_exp AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
   target_compile_definitions(test_fast_exp PRIVATE CNCFNN_HAVE_AVX2_KERNEL=1)
+  target_compile_definitions(test_forward_kernel PRIVATE CNCFNN_HAVE_AVX2_KERNEL=1)
 endif()
 cncfnn_add_test(test_rls_avx2 SOURCES rls_avx2_test.cpp LIBS cncfnn_core)

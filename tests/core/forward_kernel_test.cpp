@@ -16,6 +16,9 @@
 #include "core/fnn_defaults.hpp"
 #include "core/fnn_network.hpp"
 #include "tests/support/allocation_counter.hpp"
+#if defined(CNCFNN_HAVE_AVX2_KERNEL)
+#include "core/gaussian_min_2x7_avx2.hpp"
+#endif
 
 namespace cncfnn::core {
 namespace {
@@ -265,6 +268,38 @@ TEST(ForwardKernel, EveryKernelEvaluatesTheEdgeInputsLikeTheGenericPath) {
     }
   }
 }
+
+#if defined(CNCFNN_HAVE_AVX2_KERNEL)
+TEST(ForwardKernel, Avx2RoutingThroughTheMinEqualsTheGenericLoopToTheBitTiesIncluded) {
+  if (!cpu_has_avx2_fma()) GTEST_SKIP() << "no AVX2+FMA on this CPU";
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::uniform_int_distribution<int> pick(0, 6);
+  int ties = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    double mu[14], dp[49], fast[14], slow[14] = {};
+    for (double& m : mu) m = u(rng) * (trial % 3 == 0 ? 1e-200 : 1.0);
+    for (int k = 0; k < 3; ++k) mu[2 * pick(rng) + 1] = mu[2 * pick(rng)];  // exact ties
+    for (double& d : dp) d = 6.0 * (u(rng) - 0.5);
+    const double mean = 0.3 * (u(rng) - 0.5), sum = 1e-3 + u(rng);
+    // The generic loop of FnnNetwork::backward for 2 inputs: rule 7a + b, strict '<'.
+    for (int a = 0; a < 7; ++a) {
+      for (int b = 0; b < 7; ++b) {
+        const double dd = (dp[7 * a + b] - mean) / sum;
+        if (mu[2 * b + 1] < mu[2 * a]) {
+          slow[2 * b + 1] += dd;
+        } else {
+          slow[2 * a] += dd;
+          if (mu[2 * b + 1] == mu[2 * a]) ++ties;
+        }
+      }
+    }
+    avx2::route_min_2x7(mu, dp, mean, sum, fast);
+    for (int k = 0; k < 14; ++k) ASSERT_EQ(fast[k], slow[k]) << "trial " << trial << " entry " << k;
+  }
+  EXPECT_GT(ties, 1000);
+}
+#endif
 
 TEST(ForwardKernel, EveryKernelAllocatesNothingInForwardAndBackward) {
   const FnnShape s = default_shape();
