@@ -125,8 +125,10 @@ double gaussian_min_2x7(double u0, double u1, const double* centre, const double
       _mm256_permute4x64_pd(m3, 0x00)};
 
   // Layer D, its sum and the unnormalised dot product in one pass. Row a
-  // covers d[7a .. 7a+7]; its 8th lane is overwritten by row a+1 (masked in row 6).
-  __m256d sum_lo = zero, sum_hi = zero, dot_lo = zero, dot_hi = zero;
+  // covers d[7a .. 7a+7]; its 8th lane is overwritten by row a+1 (masked in
+  // row 6). Sums go in a tree over the rows, not a chain: this pass is
+  // latency-bound.
+  __m256d row_sum[7], row_dot[7];
   for (int a = 0; a < 7; ++a) {
     const __m256d lo = _mm256_min_pd(row_lo, first[a]);
     const __m256d hi = _mm256_min_pd(row_hi, first[a]);
@@ -136,14 +138,18 @@ double gaussian_min_2x7(double u0, double u1, const double* centre, const double
     } else {
       _mm256_maskstore_pd(d + 7 * a + 4, first_three, hi);
     }
-    sum_lo = _mm256_add_pd(sum_lo, lo);
-    sum_hi = _mm256_add_pd(sum_hi, hi);
-    if (we0 != nullptr) {
-      dot_lo = _mm256_fmadd_pd(lo, _mm256_loadu_pd(we0 + 7 * a), dot_lo);
-      dot_hi = _mm256_fmadd_pd(hi, _mm256_maskload_pd(we0 + 7 * a + 4, first_three), dot_hi);
-    }
+    row_sum[a] = _mm256_add_pd(lo, hi);
+    row_dot[a] = we0 == nullptr ? zero
+                                : _mm256_fmadd_pd(lo, _mm256_loadu_pd(we0 + 7 * a),
+                                                  _mm256_mul_pd(hi, _mm256_maskload_pd(we0 + 7 * a + 4, first_three)));
   }
-  const double sum = horizontal_sum(_mm256_add_pd(sum_lo, sum_hi));
+  auto tree = [](const __m256d* v) {
+    return _mm256_add_pd(_mm256_add_pd(_mm256_add_pd(v[0], v[1]), _mm256_add_pd(v[2], v[3])),
+                         _mm256_add_pd(_mm256_add_pd(v[4], v[5]), v[6]));
+  };
+  const __m256d sum_lanes = tree(row_sum);
+  const __m256d dot_lanes = tree(row_dot);
+  const double sum = horizontal_sum(sum_lanes);
   if (!(sum >= min_firing_sum && sum <= kMaxFinite)) return sum;
 
   // Layer E: p = d * (1 / sum) as the generic path rounds it, recomputed from
@@ -159,7 +165,7 @@ double gaussian_min_2x7(double u0, double u1, const double* centre, const double
       _mm256_maskstore_pd(p + 7 * a + 4, first_three, hi);
     }
   }
-  if (we0 != nullptr) *f0 = horizontal_sum(_mm256_add_pd(dot_lo, dot_hi)) * inv;
+  if (we0 != nullptr) *f0 = horizontal_sum(dot_lanes) * inv;
   return sum;
 }
 

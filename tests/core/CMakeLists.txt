@@ -23,3 +23,9 @@ if(TARGET test_fast_exp AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64
   target_compile_definitions(test_forward_kernel PRIVATE CNCFNN_HAVE_AVX2_KERNEL=1)
 endif()
 cncfnn_add_test(test_rls_avx2 SOURCES rls_avx2_test.cpp LIBS cncfnn_core)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  add_test(NAME core.avx2_objects_define_no_weak_symbols
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/avx2_odr_check.sh $<TARGET_OBJECTS:cncfnn_core>
+           COMMAND_EXPAND_LISTS)
+  set_tests_properties(core.avx2_objects_define_no_weak_symbols PROPERTIES LABELS unit)
+endif()
