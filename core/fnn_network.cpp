@@ -108,7 +108,11 @@ const Eigen::VectorXd& FnnNetwork::forward(const Eigen::Ref<const Eigen::VectorX
       fire_nearest_rule();
     }
     if (winner_takes_all_ || shape_.outputs != 1) consequents();
-    out_ = params_.wf.cwiseProduct(f_);
+    if (shape_.outputs == 1) {
+      out_(0) = params_.wf(0) * f_(0);
+    } else {
+      out_ = params_.wf.cwiseProduct(f_);
+    }
     return out_;
   }
 #endif

@@ -64,8 +64,11 @@ inline __m256d exp_nonpositive4(__m256d x) {
   const __m256d q = _mm256_fmadd_pd(s2, r8, _mm256_fmadd_pd(s1, r4, s0));
   const __m256d poly = _mm256_add_pd(splat(1.0), _mm256_fmadd_pd(r2, q, r));
   const __m256d n_first = _mm256_max_pd(splat(kFirstScaleMin), n);
-  const __m256d n_rest = _mm256_sub_pd(n, n_first);
-  return _mm256_mul_pd(_mm256_mul_pd(poly, pow2_integer(n_first)), pow2_integer(n_rest));
+  const __m256d scaled = _mm256_mul_pd(poly, pow2_integer(n_first));
+  // Only results below 2^-1020 (x < -707) need the second factor: skip it
+  // unless a lane does (NaN compares false and is already NaN).
+  if (_mm256_movemask_pd(_mm256_cmp_pd(n, splat(kFirstScaleMin), _CMP_LT_OQ)) == 0) return scaled;
+  return _mm256_mul_pd(scaled, pow2_integer(_mm256_sub_pd(n, n_first)));
 }
 
 // -((u - c) / s)^2, exactly as the generic path rounds it.
