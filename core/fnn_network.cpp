@@ -72,8 +72,23 @@ int FnnNetwork::term_of_rule(int rule, int input) const noexcept {
 const Eigen::VectorXd& FnnNetwork::forward(const Eigen::Ref<const Eigen::VectorXd>& x) noexcept {
   const int n = shape_.inputs;
   flags_ = kForwardFlagNone;
-  // Layers A-B with the defined edge behaviour.
-  for (int i = 0; i < n; ++i) {
+  // Layers A-B with the defined edge behaviour. The 2 x 7 kernels first try
+  // the common case, in which that behaviour does nothing: both scaled inputs
+  // inside the universe (false for NaN and inf).
+  bool inside = false;
+  if (kernel_ != ForwardKernel::kGeneric) {
+    const double u0 = params_.wa(0) * x(0);
+    const double u1 = params_.wa(1) * x(1);
+    inside = std::abs(u0) <= kUniverse && std::abs(u1) <= kUniverse;
+    if (inside) {
+      x_used_(0) = x(0);
+      x_used_(1) = x(1);
+      u_(0) = u0;
+      u_(1) = u1;
+      clamped_[0] = clamped_[1] = false;
+    }
+  }
+  for (int i = 0; i < n && !inside; ++i) {
     double xi = x(i);
     double ui = 0.0;
     const bool bad = !std::isfinite(xi);
