@@ -72,6 +72,7 @@ int FnnNetwork::term_of_rule(int rule, int input) const noexcept {
 const Eigen::VectorXd& FnnNetwork::forward(const Eigen::Ref<const Eigen::VectorXd>& x) noexcept {
   const int n = shape_.inputs;
   flags_ = kForwardFlagNone;
+  p_pending_ = false;
   // Layers A-B with the defined edge behaviour. The 2 x 7 kernels first try
   // the common case, in which that behaviour does nothing: both scaled inputs
   // inside the universe (false for NaN and inf).
@@ -116,12 +117,14 @@ const Eigen::VectorXd& FnnNetwork::forward(const Eigen::Ref<const Eigen::VectorX
   if (kernel_ == ForwardKernel::kAvx2Fma2x7) {
     firing_sum_ = avx2::gaussian_min_2x7(u_(0), u_(1), params_.centre.data(), params_.sigma.data(),
                                          shape_.outputs == 1 ? params_.we.data() : nullptr,
-                                         kMinFiringSum, mu_.data(), d_.data(), p_.data(), f_.data());
+                                         kMinFiringSum, mu_.data(), d_.data(),
+                                         shape_.outputs == 1 ? nullptr : p_.data(), f_.data());
     winner_takes_all_ = !(firing_sum_ >= kMinFiringSum) || !std::isfinite(firing_sum_);
     if (winner_takes_all_) {
       flags_ |= kForwardFlagNoFiring;
       fire_nearest_rule();
     }
+    p_pending_ = !winner_takes_all_ && shape_.outputs == 1;  // layer F did without p
     if (winner_takes_all_ || shape_.outputs != 1) consequents();
     if (shape_.outputs == 1) {
       out_(0) = params_.wf(0) * f_(0);
@@ -156,6 +159,11 @@ const Eigen::VectorXd& FnnNetwork::forward(const Eigen::Ref<const Eigen::VectorX
   consequents();
   out_ = params_.wf.cwiseProduct(f_);
   return out_;
+}
+
+void FnnNetwork::materialize_normalized_firing() const noexcept {
+  p_ = d_ * (1.0 / firing_sum_);  // as layer E of forward() rounds it
+  p_pending_ = false;
 }
 
 void FnnNetwork::consequents() noexcept {
@@ -226,6 +234,7 @@ void FnnNetwork::fire_nearest_rule() noexcept {
 
 void FnnNetwork::backward(const Eigen::Ref<const Eigen::VectorXd>& dj_do,
                           FnnParams& grad) noexcept {
+  if (p_pending_) materialize_normalized_firing();
   const int n = shape_.inputs;
   const int t = shape_.terms;
   // Layers G and F.

@@ -76,7 +76,12 @@ class FnnNetwork {
   [[nodiscard]] const Eigen::VectorXd& scaled_input() const noexcept { return u_; }
   [[nodiscard]] const Eigen::MatrixXd& membership() const noexcept { return mu_; }
   [[nodiscard]] const Eigen::VectorXd& firing() const noexcept { return d_; }
-  [[nodiscard]] const Eigen::VectorXd& normalized_firing() const noexcept { return p_; }
+  /// Layer E. The AVX2 kernel's output needs only sum(d), so with it p is
+  /// computed here on first use after forward() (same values either way).
+  [[nodiscard]] const Eigen::VectorXd& normalized_firing() const noexcept {
+    if (p_pending_) materialize_normalized_firing();
+    return p_;
+  }
   [[nodiscard]] const Eigen::VectorXd& pre_gain_output() const noexcept { return f_; }
   [[nodiscard]] double firing_sum() const noexcept { return firing_sum_; }
   [[nodiscard]] std::uint32_t forward_flags() const noexcept { return flags_; }
@@ -96,6 +101,7 @@ class FnnNetwork {
   void fire_rules() noexcept;
   void consequents() noexcept;  // layer F from p_
   void route_min_2x7(double mean_dp) noexcept;  // backward through layer D, fixed kernels
+  void materialize_normalized_firing() const noexcept;  // p_ = d_ / sum(d)
   template <int kTerms>
   void memberships_and_rules_fixed() noexcept;
   void fire_nearest_rule() noexcept;
@@ -114,7 +120,8 @@ class FnnNetwork {
   std::array<bool, kMaxInputs> clamped_{};
   Eigen::MatrixXd mu_;           // layer C, n x T
   Eigen::VectorXd d_;            // layer D
-  Eigen::VectorXd p_;            // layer E
+  mutable Eigen::VectorXd p_;    // layer E (lazy after the AVX2 kernel: p_pending_)
+  mutable bool p_pending_ = false;
   Eigen::VectorXd f_;            // layer F
   Eigen::VectorXd out_;          // layer G
   double firing_sum_ = 0.0;

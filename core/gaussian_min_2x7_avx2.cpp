@@ -159,7 +159,7 @@ double gaussian_min_2x7(double u0, double u1, const double* centre, const double
   // registers rather than reloaded from the overlapping stores above.
   const double inv = 1.0 / sum;
   const __m256d scale = splat(inv);
-  for (int a = 0; a < 7; ++a) {
+  for (int a = 0; a < 7 && p != nullptr; ++a) {
     _mm256_storeu_pd(p + 7 * a, _mm256_mul_pd(_mm256_min_pd(row_lo, first[a]), scale));
     const __m256d hi = _mm256_mul_pd(_mm256_min_pd(row_hi, first[a]), scale);
     if (a < 6) {

@@ -16,10 +16,10 @@ void exp_nonpositive(const double* x, double* y, int count) noexcept;
 /// Layers C and D, and E and F when the firing sum is usable:
 ///   mu(i, j) = exp(-((u_i - centre(i, j)) / sigma(i, j))^2)   (2 x 7, column-major)
 ///   d(7 a + b) = min(mu(0, a), mu(1, b))
-/// Returns sum(d). If that sum is finite and >= min_firing_sum it also writes
-/// p = d * (1 / sum) and, if `we0` is not null, *f0 = sum_l we0[l] p_l
-/// (we0: the 49 consequents of a single output); otherwise p and f0 are left
-/// alone for the caller's winner-takes-all fallback.
+/// Returns sum(d). If that sum is finite and >= min_firing_sum it also writes,
+/// unless `p` is null, p = d * (1 / sum) and, if `we0` is not null,
+/// *f0 = sum_l we0[l] d_l * (1 / sum) (we0: the 49 consequents of a single
+/// output); otherwise p and f0 are left alone for the caller's winner-takes-all.
 double gaussian_min_2x7(double u0, double u1, const double* centre, const double* sigma,
                         const double* we0, double min_firing_sum, double* mu, double* d, double* p,
                         double* f0) noexcept;
