@@ -4,11 +4,19 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
+
+#if defined(CNCFNN_HAVE_AVX2_KERNEL)
+#include "core/gaussian_min_2x7_avx2.hpp"
+#endif
 
 namespace cncfnn::core {
 
 FnnNetwork::FnnNetwork(const FnnShape& shape)
-    : shape_(shape), rules_((shape.validate(), shape.rules())), params_(shape) {
+    : shape_(shape),
+      rules_((shape.validate(), shape.rules())),
+      kernel_(best_forward_kernel(shape)),
+      params_(shape) {
   if (shape.membership == MembershipKind::kFnn5) {
     // Evaluators only; their centre, sigma and weights come from params_ on use.
     const std::vector<double> zero(kFnn5Components, 0.0);
@@ -74,6 +82,14 @@ Fnn5Membership FnnNetwork::fnn5_membership(int i, int j) const noexcept {
   return term;
 }
 
+void FnnNetwork::set_kernel(ForwardKernel kernel) {
+  if (!forward_kernel_supported(kernel, shape_)) {
+    throw std::invalid_argument("FnnNetwork: forward kernel " + std::string(to_string(kernel)) +
+                                " is not supported for this shape on this CPU");
+  }
+  kernel_ = kernel;
+}
+
 int FnnNetwork::term_of_rule(int rule, int input) const noexcept {
   return (rule / stride_[static_cast<std::size_t>(input)]) % shape_.terms;
 }
@@ -81,8 +97,24 @@ int FnnNetwork::term_of_rule(int rule, int input) const noexcept {
 const Eigen::VectorXd& FnnNetwork::forward(const Eigen::Ref<const Eigen::VectorXd>& x) noexcept {
   const int n = shape_.inputs;
   flags_ = kForwardFlagNone;
-  // Layers A-B with the defined edge behaviour.
-  for (int i = 0; i < n; ++i) {
+  p_pending_ = false;
+  // Layers A-B with the defined edge behaviour. The 2 x 7 kernels first try
+  // the common case, in which that behaviour does nothing: both scaled inputs
+  // inside the universe (false for NaN and inf).
+  bool inside = false;
+  if (kernel_ != ForwardKernel::kGeneric) {
+    const double u0 = params_.wa(0) * x(0);
+    const double u1 = params_.wa(1) * x(1);
+    inside = std::abs(u0) <= kUniverse && std::abs(u1) <= kUniverse;
+    if (inside) {
+      x_used_(0) = x(0);
+      x_used_(1) = x(1);
+      u_(0) = u0;
+      u_(1) = u1;
+      clamped_[0] = clamped_[1] = false;
+    }
+  }
+  for (int i = 0; i < n && !inside; ++i) {
     double xi = x(i);
     double ui = 0.0;
     const bool bad = !std::isfinite(xi);
@@ -105,7 +137,28 @@ const Eigen::VectorXd& FnnNetwork::forward(const Eigen::Ref<const Eigen::VectorX
     u_(i) = clamped;
   }
   // Layers C and D. The default shape (2 inputs x 7 terms, min) gets a
-  // fixed-size kernel the compiler can unroll; the result is identical.
+  // fixed-size kernel (core/forward_kernel.hpp); the AVX2 one does E and F too.
+#if defined(CNCFNN_HAVE_AVX2_KERNEL)
+  if (kernel_ == ForwardKernel::kAvx2Fma2x7) {
+    firing_sum_ = avx2::gaussian_min_2x7(u_(0), u_(1), params_.centre.data(), params_.sigma.data(),
+                                         shape_.outputs == 1 ? params_.we.data() : nullptr,
+                                         kMinFiringSum, mu_.data(), d_.data(),
+                                         shape_.outputs == 1 ? nullptr : p_.data(), f_.data());
+    winner_takes_all_ = !(firing_sum_ >= kMinFiringSum) || !std::isfinite(firing_sum_);
+    if (winner_takes_all_) {
+      flags_ |= kForwardFlagNoFiring;
+      fire_nearest_rule();
+    }
+    p_pending_ = !winner_takes_all_ && shape_.outputs == 1;  // layer F did without p
+    if (winner_takes_all_ || shape_.outputs != 1) consequents();
+    if (shape_.outputs == 1) {
+      out_(0) = params_.wf(0) * f_(0);
+    } else {
+      out_ = params_.wf.cwiseProduct(f_);
+    }
+    return out_;
+  }
+#endif
   if (shape_.membership == MembershipKind::kFnn5) {
     for (int i = 0; i < n; ++i) {
       for (int j = 0; j < shape_.terms; ++j) {
@@ -117,8 +170,8 @@ const Eigen::VectorXd& FnnNetwork::forward(const Eigen::Ref<const Eigen::VectorX
       }
     }
     fire_rules();
-  } else if (n == 2 && shape_.terms == 7 && shape_.tnorm == TNorm::kMin) {
-    memberships_and_rules_fixed<7>();
+  } else if (kernel_ == ForwardKernel::kFixed2x7) {
+    memberships_and_rules_fixed<7>();  // ForwardKernel::kFixed2x7
   } else {
     for (int j = 0; j < shape_.terms; ++j) mu_.col(j) = u_;
     mu_.array() = (-((mu_.array() - params_.centre.array()) / params_.sigma.array()).square()).exp();
@@ -134,13 +187,22 @@ const Eigen::VectorXd& FnnNetwork::forward(const Eigen::Ref<const Eigen::VectorX
     p_ = d_ * (1.0 / firing_sum_);
   }
   // Layers F-G.
+  consequents();
+  out_ = params_.wf.cwiseProduct(f_);
+  return out_;
+}
+
+void FnnNetwork::materialize_normalized_firing() const noexcept {
+  p_ = d_ * (1.0 / firing_sum_);  // as layer E of forward() rounds it
+  p_pending_ = false;
+}
+
+void FnnNetwork::consequents() noexcept {
   if (shape_.outputs == 1) {
     f_(0) = Eigen::Map<const Eigen::VectorXd>(params_.we.data(), rules_).dot(p_);
   } else {
     f_.noalias() = params_.we * p_;
   }
-  out_ = params_.wf.cwiseProduct(f_);
-  return out_;
 }
 
 template <int kTerms>
@@ -203,6 +265,7 @@ void FnnNetwork::fire_nearest_rule() noexcept {
 
 void FnnNetwork::backward(const Eigen::Ref<const Eigen::VectorXd>& dj_do,
                           FnnParams& grad) noexcept {
+  if (p_pending_) materialize_normalized_firing();
   const int n = shape_.inputs;
   const int t = shape_.terms;
   // Layers G and F.
@@ -216,12 +279,26 @@ void FnnNetwork::backward(const Eigen::Ref<const Eigen::VectorXd>& dj_do,
   if (winner_takes_all_) return;  // p does not depend on the antecedents here
 
   // Layer E (corrected eq. 14): dJ/dd_l = (dJ/dp_l - sum_j dJ/dp_j p_j) / sum(d).
-  dp_.noalias() = params_.we.transpose() * gf_;
+  const bool fixed_2x7 = kernel_ != ForwardKernel::kGeneric;  // 2 x 7 Gaussian terms, min
+  if (fixed_2x7 && shape_.outputs == 1) {
+    dp_ = Eigen::Map<const Eigen::VectorXd>(params_.we.data(), rules_) * gf_(0);  // the gemv's products
+  } else {
+    dp_.noalias() = params_.we.transpose() * gf_;
+  }
   const double mean_dp = dp_.dot(p_);
   // Layer D: route each rule's derivative to the memberships that set it.
   dmu_.setZero();
+#if defined(CNCFNN_HAVE_AVX2_KERNEL)
+  if (kernel_ == ForwardKernel::kAvx2Fma2x7) {
+    avx2::route_min_2x7(mu_.data(), dp_.data(), mean_dp, firing_sum_, dmu_.data());
+  } else if (fixed_2x7) {
+    route_min_2x7(mean_dp);
+  }
+#else
+  if (fixed_2x7) route_min_2x7(mean_dp);
+#endif
   std::array<int, kMaxInputs> idx{};
-  for (int l = 0; l < rules_; ++l) {
+  for (int l = 0; l < rules_ && !fixed_2x7; ++l) {
     const double dd = (dp_(l) - mean_dp) / firing_sum_;
     if (shape_.tnorm == TNorm::kMin) {
       // The input that set d_l; strict '<' so a tie keeps the lower input index.
@@ -281,6 +358,22 @@ void FnnNetwork::backward(const Eigen::Ref<const Eigen::VectorXd>& dj_do,
       dj_du -= g * 2.0 * r / (s * s);
     }
     grad.wa(i) = clamped_[static_cast<std::size_t>(i)] ? 0.0 : dj_du * x_used_(i);
+  }
+}
+
+void FnnNetwork::route_min_2x7(double mean_dp) noexcept {
+  // The generic loop's arithmetic in its order, without its index bookkeeping
+  // and branches: rule 7a + b's arg-min is input 1 iff mu(1, b) < mu(0, a).
+  for (int a = 0; a < 7; ++a) {
+    const double first = mu_(0, a);
+    double to_first = dmu_(0, a);
+    for (int b = 0; b < 7; ++b) {
+      const double dd = (dp_(7 * a + b) - mean_dp) / firing_sum_;
+      const bool second = mu_(1, b) < first;
+      to_first += second ? 0.0 : dd;  // + 0.0 leaves every sum that starts at +0 unchanged
+      dmu_(1, b) += second ? dd : 0.0;
+    }
+    dmu_(0, a) = to_first;
   }
 }
 

@@ -35,6 +35,7 @@
 #include "core/fnn5_membership.hpp"
 #include "core/fnn_params.hpp"
 #include "core/fnn_shape.hpp"
+#include "core/forward_kernel.hpp"
 
 namespace cncfnn::core {
 
@@ -91,10 +92,21 @@ class FnnNetwork {
   [[nodiscard]] const Eigen::VectorXd& scaled_input() const noexcept { return u_; }
   [[nodiscard]] const Eigen::MatrixXd& membership() const noexcept { return mu_; }
   [[nodiscard]] const Eigen::VectorXd& firing() const noexcept { return d_; }
-  [[nodiscard]] const Eigen::VectorXd& normalized_firing() const noexcept { return p_; }
+  /// Layer E. The AVX2 kernel's output needs only sum(d), so with it p is
+  /// computed here on first use after forward() (same values either way).
+  [[nodiscard]] const Eigen::VectorXd& normalized_firing() const noexcept {
+    if (p_pending_) materialize_normalized_firing();
+    return p_;
+  }
   [[nodiscard]] const Eigen::VectorXd& pre_gain_output() const noexcept { return f_; }
   [[nodiscard]] double firing_sum() const noexcept { return firing_sum_; }
   [[nodiscard]] std::uint32_t forward_flags() const noexcept { return flags_; }
+
+  /// The implementation of layers C-F in use; best_forward_kernel() at construction.
+  [[nodiscard]] ForwardKernel kernel() const noexcept { return kernel_; }
+  /// Chooses another implementation (tests, benchmarks). Throws
+  /// std::invalid_argument if `kernel` is not supported for this shape and CPU.
+  void set_kernel(ForwardKernel kernel);
 
   /// Term index of input `input` in rule `rule` (input 0 most significant).
   [[nodiscard]] int term_of_rule(int rule, int input) const noexcept;
@@ -103,6 +115,9 @@ class FnnNetwork {
   static constexpr int kMaxInputs = 4;
 
   void fire_rules() noexcept;
+  void consequents() noexcept;  // layer F from p_
+  void route_min_2x7(double mean_dp) noexcept;  // backward through layer D, fixed kernels
+  void materialize_normalized_firing() const noexcept;  // p_ = d_ / sum(d)
   template <int kTerms>
   void memberships_and_rules_fixed() noexcept;
   void fire_nearest_rule() noexcept;
@@ -111,6 +126,7 @@ class FnnNetwork {
 
   FnnShape shape_;
   int rules_;
+  ForwardKernel kernel_;
   FnnParams params_;
   std::array<int, kMaxInputs> stride_{};  // rule-index stride of each input
 
@@ -120,7 +136,8 @@ class FnnNetwork {
   std::array<bool, kMaxInputs> clamped_{};
   Eigen::MatrixXd mu_;           // layer C, n x T
   Eigen::VectorXd d_;            // layer D
-  Eigen::VectorXd p_;            // layer E
+  mutable Eigen::VectorXd p_;    // layer E (lazy after the AVX2 kernel: p_pending_)
+  mutable bool p_pending_ = false;
   Eigen::VectorXd f_;            // layer F
   Eigen::VectorXd out_;          // layer G
   double firing_sum_ = 0.0;

@@ -17,3 +17,16 @@ cncfnn_add_test(test_robust_neuro_fuzzy_controller SOURCES robust_neuro_fuzzy_co
 cncfnn_add_test(test_fopdt_identification SOURCES fopdt_identification_test.cpp LIBS cncfnn_core)
 cncfnn_add_test(test_lee_teng_allocation SOURCES lee_teng_allocation_test.cpp ${PROJECT_SOURCE_DIR}/tests/support/allocation_counter.cpp LIBS cncfnn_core)
 cncfnn_add_test(test_pi_margin_tuning SOURCES pi_margin_tuning_test.cpp LIBS cncfnn_core)
+cncfnn_add_test(test_forward_kernel SOURCES forward_kernel_test.cpp ${PROJECT_SOURCE_DIR}/tests/support/allocation_counter.cpp LIBS cncfnn_core)
+cncfnn_add_test(test_fast_exp SOURCES fast_exp_test.cpp LIBS cncfnn_core)
+if(TARGET test_fast_exp AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  target_compile_definitions(test_fast_exp PRIVATE CNCFNN_HAVE_AVX2_KERNEL=1)
+  target_compile_definitions(test_forward_kernel PRIVATE CNCFNN_HAVE_AVX2_KERNEL=1)
+endif()
+cncfnn_add_test(test_rls_avx2 SOURCES rls_avx2_test.cpp LIBS cncfnn_core)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  add_test(NAME core.avx2_objects_define_no_weak_symbols
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/avx2_odr_check.sh $<TARGET_OBJECTS:cncfnn_core>
+           COMMAND_EXPAND_LISTS)
+  set_tests_properties(core.avx2_objects_define_no_weak_symbols PROPERTIES LABELS unit)
+endif()
