@@ -194,6 +194,7 @@ void FnnFeedController::checkpoint() noexcept {
   good_params_.sigma = p.sigma;
   good_params_.we = p.we;
   good_params_.wf = p.wf;
+  good_params_.w23 = p.w23;  // same size since construction: no allocation
 }
 
 void FnnFeedController::restore_checkpoint() noexcept {
@@ -203,6 +204,8 @@ void FnnFeedController::restore_checkpoint() noexcept {
   p.sigma = good_params_.sigma;
   p.we = good_params_.we;
   p.wf = good_params_.wf;
+  p.w23 = good_params_.w23;
+  network_.refresh_fnn5_extrema();  // FNN5: normalise the restored terms (no-op for Gaussians)
   learner_.reset();
   have_last_force_ = false;
   have_command_ = false;

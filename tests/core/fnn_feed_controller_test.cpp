@@ -203,6 +203,22 @@ TEST(FnnFeedController, RestoreCheckpointReturnsToTheLastGoodModel) {
   EXPECT_EQ(ctl.learner().state().phase, LearningPhase::kEbp);
 }
 
+TEST(FnnFeedController, RestoreCheckpointReturnsFnn5ComponentWeightsToo) {
+  FnnFeedControllerConfig c;
+  c.membership = MembershipKind::kFnn5;
+  FnnFeedController ctl(c);
+  ctl.checkpoint();
+  const FnnParams good = ctl.network().params();
+  for (int k = 0; k < 200; ++k) {
+    FeedControlInput in{750.0 + 200.0 * std::sin(0.1 * k), 750.0, 100.0, 0.008, true};
+    (void)ctl.step(in);
+  }
+  ASSERT_NE(ctl.network().params().w23, good.w23) << "w23 did not learn";
+  ctl.restore_checkpoint();
+  EXPECT_EQ(ctl.network().params().w23, good.w23);
+  EXPECT_EQ(ctl.network().params().centre, good.centre);
+}
+
 TEST(FnnFeedController, WarmStartLoadsALearnedModel) {
   FnnFeedController a(lagged_plant_config());
   LaggedPlant plant;

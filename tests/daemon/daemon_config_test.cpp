@@ -143,8 +143,9 @@ TEST(DaemonConfig, Fnn5MembershipIsPassedToTheController) {
 
 // The daemon's persistence path for an FNN5 model: learn (w23 moves), save as
 // model text, warm-start a controller built from the same config. The w23 rows
-// come back exactly; the output agrees to the drift of the round-robin extrema
-// refresh (a loaded network re-locates every term's extrema, docs/lee-teng.md).
+// come back exactly, and the warm network equals the trained one once that has
+// re-located every term's extrema too (a loaded network does so at once; the
+// running one refreshes one term per learning step, docs/lee-teng.md).
 TEST(DaemonConfig, Fnn5ModelSavedAndWarmStartedKeepsTheTrainedComponentWeights) {
   const DaemonConfig c = load_daemon_config_from_string(
       replace_once(shipped_config(), "membership: gaussian", "membership: fnn5"), "cncfnnd.yaml");
@@ -161,17 +162,22 @@ TEST(DaemonConfig, Fnn5ModelSavedAndWarmStartedKeepsTheTrainedComponentWeights) 
   EXPECT_EQ(loaded.params.w23, saved.params.w23);
   core::FnnFeedController b(c.controller.fnn);
   b.load_model(loaded);
+  core::FnnNetwork running = a.network();
   core::FnnNetwork trained = a.network();
+  trained.refresh_fnn5_extrema();
   core::FnnNetwork warm = b.network();
-  double worst = 0.0;
+  double worst = 0.0, stale = 0.0;
   for (double e = -6.0; e <= 6.0; e += 0.25) {
     for (double ec = -6.0; ec <= 6.0; ec += 0.25) {
       const Eigen::Vector2d x(e, ec);
-      worst = std::max(worst, std::abs(trained.forward(x)(0) - warm.forward(x)(0)));
+      const double t = trained.forward(x)(0);
+      worst = std::max(worst, std::abs(t - warm.forward(x)(0)));
+      stale = std::max(stale, std::abs(t - running.forward(x)(0)));
     }
   }
-  std::printf("FNN5 warm start: largest output difference %.3g (universe units)\n", worst);
-  EXPECT_LT(worst, 1e-3) << "network outputs (universe units) differ after the round trip";
+  std::printf("FNN5 warm start: largest output difference %.3g (universe units); running network "
+              "before its pending extrema refreshes: %.3g\n", worst, stale);
+  EXPECT_LT(worst, 1e-6) << "network outputs (universe units) differ after the round trip";
 }
 
 TEST(DaemonConfig, PiGainsFromAPlantModelAndMarginsInsteadOfFixedGains) {
