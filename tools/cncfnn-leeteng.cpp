@@ -40,8 +40,10 @@ struct Settings {
   int components = 9;              // FNN5: N small Gaussians per term
   double ratio = 0.6;              // FNN5: component sigma / term sigma
   // FNN (eq. 1): given rates within Theorem 1; w, then centre and sigma.
-  double fnn_rate = 0.5;
-  double fnn_shape_rate = 0.03;
+  // Chosen by a sweep (docs/reproduction-lee-teng.md): 0.5 / 0.03 left the
+  // 2-D baselines of Example 3 at 2-2.5x the paper's error.
+  double fnn_rate = 0.03;
+  double fnn_shape_rate = 0.01;
   // FNN5: eta* of Section 3 (sum = relaxation) from base rates 0.1 for w23
   // and w45, at most max_rate_scale times the base; eq. (22) refreshed after
   // every epoch.

@@ -267,3 +267,36 @@ TEST(LeeTengNetwork, Example2Fnn5BeatsThePapersStepFunctionError) {
 }
 
 }  // namespace cncfnn::core
+
+namespace cncfnn::core {
+
+// The plain-Gaussian baseline of Example 3 (tools/cncfnn-leeteng example3, same
+// fixed choices: [-1, 1]^2 on a 21 x 21 grid, sigma = spacing, rates 0.03 / 0.01
+// within Theorem 1): 3 x 3 rules reach the paper's 8.1e-3 in 1000 epochs.
+TEST(LeeTengNetwork, Example3PlainFnnWithNineRulesReachesThePapersError) {
+  const std::array<LeeTengInputSpec, 2> inputs{LeeTengInputSpec{-1.0, 1.0, 3, LeeTengTermKind::kGaussian},
+                                               LeeTengInputSpec{-1.0, 1.0, 3, LeeTengTermKind::kGaussian}};
+  LeeTengNetwork net(inputs, LeeTengOptions{});
+  constexpr int kSide = 21;
+  Eigen::MatrixXd xs(kSide * kSide, 2);
+  Eigen::VectorXd ys(kSide * kSide);
+  for (int a = 0; a < kSide; ++a) {
+    for (int b = 0; b < kSide; ++b) {
+      const int p = a * kSide + b;
+      xs(p, 0) = -1.0 + 2.0 * a / (kSide - 1);
+      xs(p, 1) = -1.0 + 2.0 * b / (kSide - 1);
+      ys(p) = std::sin(M_PI * std::sqrt(2.0 * (xs(p, 0) * xs(p, 0) + xs(p, 1) * xs(p, 1)) + 1.0)) / 2.0;
+    }
+  }
+  LeeTengTraining training;
+  training.rule = LeeTengRateRule::kGivenWithinTheorem1;
+  training.rates = {0.03, 0.0, 0.0, 0.01, 0.01};
+  const double start = net.mse(xs, ys);
+  for (int epoch = 0; epoch < 1000; ++epoch) {
+    ASSERT_LT(net.train_epoch(xs, ys, training), LeeTengNetwork::kTheorem1Limit);
+  }
+  EXPECT_LT(net.mse(xs, ys), 8.1e-3);
+  EXPECT_LT(net.mse(xs, ys), 0.5 * start);
+}
+
+}  // namespace cncfnn::core
