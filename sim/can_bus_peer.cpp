@@ -79,13 +79,7 @@ MachineConfig with_1ms_advance(MachineConfig c) {
 
 MachinePlant::MachinePlant(const MachineConfig& config, std::uint64_t seed)
     : model_(with_1ms_advance(config), seed) {
-  decoder_.range = model_.ad_range();
-  decoder_.channel_x = model_.adc().channel_x;
-  decoder_.channel_y = model_.adc().channel_y;
-  decoder_.channel_z = model_.adc().channel_z;
-  decoder_.scale_x_n_per_v = model_.scale_x_n_per_v();
-  decoder_.scale_y_n_per_v = model_.scale_y_n_per_v();
-  decoder_.scale_z_n_per_v = model_.scale_z_n_per_v();
+  decoder_ = model_.decoder_config();
   scans_.resize(static_cast<std::size_t>(std::ceil(model_.adc().scan_rate_hz * 0.001)) + 2);
 }
 

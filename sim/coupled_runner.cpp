@@ -62,14 +62,7 @@ CoupledSummary run_coupled(const CoupledScenario& s, CoupledController& controll
   MachineModel machine(s.machine, s.seed);
   const double scan_dt_s = static_cast<double>(machine.scan_period_ns()) * 1e-9;
 
-  AdDecoderConfig dec;
-  dec.range = machine.ad_range();
-  dec.channel_x = s.machine.adc.channel_x;
-  dec.channel_y = s.machine.adc.channel_y;
-  dec.channel_z = s.machine.adc.channel_z;
-  dec.scale_x_n_per_v = machine.scale_x_n_per_v();
-  dec.scale_y_n_per_v = machine.scale_y_n_per_v();
-  dec.scale_z_n_per_v = machine.scale_z_n_per_v();
+  const AdDecoderConfig dec = machine.decoder_config();
   // The tooth-peak window spans a tooth period at the slowest allowed spindle
   // speed (the conditioner's window is fixed): at faster speeds it holds a
   // little more than one period, whose peak is the same in a steady cut.

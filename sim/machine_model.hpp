@@ -20,6 +20,7 @@
 #include <span>
 #include <vector>
 
+#include "sim/ad_decoder.hpp"
 #include "sim/charge_amplifier.hpp"
 #include "sim/cut_geometry.hpp"
 #include "sim/dynamometer.hpp"
@@ -101,6 +102,18 @@ class MachineModel {
   [[nodiscard]] double scale_x_n_per_v() const noexcept { return config_.amplifier.scale_xy_n_per_v; }
   [[nodiscard]] double scale_y_n_per_v() const noexcept { return config_.amplifier.scale_xy_n_per_v; }
   [[nodiscard]] double scale_z_n_per_v() const noexcept { return config_.amplifier.scale_z_n_per_v; }
+  /// How a driver decodes this machine's A/D words: its range, channels and amplifier scales.
+  [[nodiscard]] AdDecoderConfig decoder_config() const noexcept {
+    AdDecoderConfig d;
+    d.range = range_;
+    d.channel_x = config_.adc.channel_x;
+    d.channel_y = config_.adc.channel_y;
+    d.channel_z = config_.adc.channel_z;
+    d.scale_x_n_per_v = scale_x_n_per_v();
+    d.scale_y_n_per_v = scale_y_n_per_v();
+    d.scale_z_n_per_v = scale_z_n_per_v();
+    return d;
+  }
 
   /// Set or clear injected faults; takes effect from the next scan. No allocation.
   void set_fault_injection(const FaultInjection& faults) noexcept { faults_ = faults; }
