@@ -159,15 +159,16 @@ FeedControlOutput FnnFeedController::step(const FeedControlInput& in) noexcept {
 
 void FnnFeedController::load_model(const FnnModel& model) {
   model.validate();
-  if (model.shape.inputs != 2 || model.shape.outputs != 1 ||
-      model.shape.rules() != network_.rules() || model.shape.tnorm != network_.shape().tnorm ||
-      model.shape.membership != network_.shape().membership) {
+  // FnnShape's == compares the membership kind of each input (e, ec).
+  if (!(model.shape == network_.shape())) {
     throw std::invalid_argument("model shape (" + std::to_string(model.shape.inputs) + " inputs, " +
                                 std::to_string(model.shape.terms) + " terms, " +
                                 std::to_string(model.shape.outputs) + " outputs, t-norm " +
-                                std::string(to_string(model.shape.tnorm)) +
+                                std::string(to_string(model.shape.tnorm)) + ", membership " +
+                                membership_list(model.shape) +
                                 ") does not fit the feed controller (2 inputs, 7 terms, 1 output, t-norm " +
-                                std::string(to_string(network_.shape().tnorm)) + ")");
+                                std::string(to_string(network_.shape().tnorm)) + ", membership " +
+                                membership_list(network_.shape()) + ")");
   }
   network_.set_params(model.params);
   we_initial_ = model.we_initial;

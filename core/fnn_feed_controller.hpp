@@ -55,7 +55,9 @@ namespace cncfnn::core {
 struct FnnFeedControllerConfig {
   bool learning = true;                     ///< false: the fixed Table-1 fuzzy controller
   TNorm tnorm = TNorm::kMin;
-  MembershipKind membership = MembershipKind::kGaussian;  ///< plain Gaussian or Lee-Teng FNN5 terms
+  /// Plain Gaussian or Lee-Teng FNN5 terms, per input (0: e, 1: ec); a single
+  /// MembershipKind assigned here means both inputs.
+  InputMemberships membership = MembershipKind::kGaussian;
   double period_s = 0.008;                  ///< controller step period the gains are meant for
   double error_range_n = 200.0;             ///< |e| at the universe edge: wa_e = 6 / range
   double error_rate_range_n_per_s = 3000.0;  ///< |ec| at the universe edge

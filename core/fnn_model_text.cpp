@@ -133,6 +133,39 @@ LearningPhase phase_from(std::string_view w, const Parser& p) {
   p.fail("unknown learning phase '" + std::string(w) + "' (allowed: frozen, ebp, sn, converged)");
 }
 
+// Version 1: one word for every input. Version 2: one kind per input, comma
+// separated ("gaussian,fnn5").
+void read_memberships(const Parser& p, long version, FnnShape& shape) {
+  const std::string_view list = p.word(5);
+  const std::string allowed = "(allowed: gaussian, fnn5)";
+  if (version == 1) {
+    MembershipKind kind{};
+    if (!membership_from_string(list, kind)) {
+      p.fail(cat("unknown membership '", list, "' ", allowed));
+    }
+    shape.membership = kind;  // all inputs
+    return;
+  }
+  int count = 0;
+  std::size_t start = 0;
+  while (start <= list.size()) {
+    const std::size_t comma = list.find(',', start);
+    const std::size_t stop = comma == std::string_view::npos ? list.size() : comma;
+    const std::string_view word = list.substr(start, stop - start);
+    MembershipKind kind{};
+    if (!membership_from_string(word, kind)) {
+      p.fail(cat("unknown membership '", word, "' in '", list, "' ", allowed));
+    }
+    if (count < shape.inputs) shape.membership.set(count, kind);
+    ++count;
+    start = stop + 1;
+  }
+  if (count != shape.inputs) {
+    p.fail(cat("membership '", list, "' has ", std::to_string(count), " kinds for ", std::to_string(shape.inputs),
+               " inputs (one per input, comma separated, each of: gaussian, fnn5)"));
+  }
+}
+
 std::string_view phase_name(LearningPhase ph) {
   switch (ph) {
     case LearningPhase::kFrozen: return "frozen";
@@ -160,7 +193,7 @@ std::string model_to_text(const FnnModel& m) {
   s.append(kMagic).append(" ").append(std::to_string(kModelFormatVersion)).append("\n");
   s.append("shape ").append(std::to_string(m.shape.inputs)).append(" ");
   s.append(std::to_string(m.shape.terms)).append(" ").append(std::to_string(m.shape.outputs));
-  s.append(" ").append(to_string(m.shape.tnorm)).append(" ").append(to_string(m.shape.membership));
+  s.append(" ").append(to_string(m.shape.tnorm)).append(" ").append(membership_list(m.shape));
   s.append("\n");
   s += "wa";
   put_row(s, m.params.wa);
@@ -172,7 +205,7 @@ std::string model_to_text(const FnnModel& m) {
     put_row(s, m.params.sigma.row(i));
     s += "\n";
   }
-  if (m.shape.membership == MembershipKind::kFnn5) {
+  if (m.shape.any_fnn5()) {
     for (Eigen::Index r = 0; r < m.params.w23.rows(); ++r) {
       s.append("w23 ").append(std::to_string(r));
       put_row(s, m.params.w23.row(r));
@@ -211,8 +244,8 @@ FnnModel model_from_text(std::string_view text, std::string_view source) {
   p.expect_line(kMagic);
   p.expect_count(2);
   const long version = p.integer(1, 0, 1000000);
-  if (version != kModelFormatVersion) {
-    p.fail("format version " + std::to_string(version) + " is not supported (this build reads version " +
+  if (version < 1 || version > kModelFormatVersion) {
+    p.fail("format version " + std::to_string(version) + " is not supported (this build reads versions 1 to " +
            std::to_string(kModelFormatVersion) + ")");
   }
   FnnModel m;
@@ -228,13 +261,7 @@ FnnModel model_from_text(std::string_view text, std::string_view source) {
   } else {
     p.fail("unknown t-norm '" + std::string(p.word(4)) + "' (allowed: min, product)");
   }
-  if (p.word(5) == "gaussian") {
-    m.shape.membership = MembershipKind::kGaussian;
-  } else if (p.word(5) == "fnn5") {
-    m.shape.membership = MembershipKind::kFnn5;
-  } else {
-    p.fail("unknown membership '" + std::string(p.word(5)) + "' (allowed: gaussian, fnn5)");
-  }
+  read_memberships(p, version, m.shape);
   try {
     m.shape.validate();
   } catch (const std::invalid_argument& e) {
@@ -253,7 +280,7 @@ FnnModel model_from_text(std::string_view text, std::string_view source) {
     if (p.integer(1, i, i) != i) p.fail("sigma rows out of order");
     p.read_row(m.params.sigma.row(i), 2);
   }
-  if (m.shape.membership == MembershipKind::kFnn5) {
+  if (m.shape.any_fnn5()) {
     const long rows = static_cast<long>(m.params.w23.rows());
     for (long r = 0; r < rows; ++r) {
       p.expect_line("w23");

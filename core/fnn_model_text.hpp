@@ -2,18 +2,27 @@
 // The model file format, as pure text conversion (the file I/O, atomic write
 // included, lives in config/model_store.hpp). Human-readable and versioned:
 //
-//   cncfnn-model 1
+//   cncfnn-model 2
 //   shape <inputs> <terms> <outputs> <tnorm> <membership>
+//                                    membership: one kind per input, comma
+//                                    separated, inputs in order, each gaussian
+//                                    or fnn5: "shape 2 7 1 min gaussian,fnn5"
 //   wa <n values>
 //   centre <i> <T values>            one line per input
 //   sigma <i> <T values>             one line per input
-//   w23 <r> <N values>               FNN5 terms only: row r = i T + j, N = kFnn5Components
+//   w23 <r> <N values>               FNN5 inputs' terms only, N = kFnn5Components;
+//                                    r = FnnShape::fnn5_row(i, j): FNN5 inputs
+//                                    before i times T, plus j (fnn_params.hpp)
 //   wf <m values>
 //   we <k> <S values>                one line per output
 //   we_initial <k> <S values>        one line per output
 //   learner <phase> <cost_filtered> <updates>
 //   covariance <k> <row> <S values>  S lines per output (absent: Q_0)
 //   crc32 <8 hex digits>             CRC-32 (IEEE) of every byte before this line
+//
+// Version 1 (still read, no longer written) is the same except that the shape
+// line carries one membership word for every input ("... min fnn5"); with
+// every input FNN5 its w23 rows are the same as version 2's.
 //
 // Doubles are written with 17 significant digits, so a round trip is exact.
 // Parsing checks everything and reports "SOURCE:LINE: problem".
@@ -27,7 +36,8 @@
 
 namespace cncfnn::core {
 
-inline constexpr int kModelFormatVersion = 1;
+/// Written by model_to_text(); model_from_text() reads versions 1 to this.
+inline constexpr int kModelFormatVersion = 2;
 
 /// A model text that cannot be read; what() names the source and line.
 class ModelFormatError : public std::runtime_error {

@@ -17,13 +17,17 @@ FnnNetwork::FnnNetwork(const FnnShape& shape)
       rules_((shape.validate(), shape.rules())),
       kernel_(best_forward_kernel(shape)),
       params_(shape) {
-  if (shape.membership == MembershipKind::kFnn5) {
+  if (shape.any_fnn5()) {
     // Evaluators only; their centre, sigma and weights come from params_ on use.
     const std::vector<double> zero(kFnn5Components, 0.0);
     Fnn5Membership term(0.0, 1.0, Fnn5Membership::kDefaultComponentSigmaRatio, zero, 0.0);
     term.set_form(Fnn5Form::kNormalised);
-    fnn5_.assign(static_cast<std::size_t>(shape.inputs * shape.terms), term);
+    fnn5_.assign(static_cast<std::size_t>(shape.fnn5_inputs() * shape.terms), term);
     fnn5_clamped_.assign(fnn5_.size(), 0);
+    int k = 0;
+    for (int i = 0; i < shape.inputs; ++i) {
+      if (shape.membership_of(i) == MembershipKind::kFnn5) fnn5_input_[static_cast<std::size_t>(k++)] = i;
+    }
   }
   const int n = shape_.inputs;
   int stride = 1;
@@ -64,7 +68,7 @@ void FnnNetwork::set_params(const FnnParams& params) {
 void FnnNetwork::refresh_fnn5_extrema(int term) noexcept {
   if (term < 0 || term >= fnn5_term_count()) return;
   // Whole interval (eq. 22); normalise() in the kNormalised form only moves x_lo, x_hi.
-  fnn5_term(term / shape_.terms, term % shape_.terms).normalise(Fnn5Normalisation::kMinMax);
+  fnn5_term(term).normalise(Fnn5Normalisation::kMinMax);
 }
 
 void FnnNetwork::refresh_fnn5_extrema() noexcept {
@@ -72,12 +76,14 @@ void FnnNetwork::refresh_fnn5_extrema() noexcept {
 }
 
 Fnn5Membership FnnNetwork::fnn5_membership(int i, int j) const noexcept {
-  Fnn5Membership term = fnn5_[static_cast<std::size_t>(i * shape_.terms + j)];
+  const int row = j >= 0 && j < shape_.terms ? shape_.fnn5_row(i, j) : -1;
+  if (row < 0) return {};
+  Fnn5Membership term = fnn5_[static_cast<std::size_t>(row)];
   term.set_centre(params_.centre(i, j));
   term.set_sigma(params_.sigma(i, j));
   auto w = term.weights();
   for (int k = 0; k < kFnn5Components; ++k) {
-    w[static_cast<std::size_t>(k)] = params_.w23(i * shape_.terms + j, k);
+    w[static_cast<std::size_t>(k)] = params_.w23(row, k);
   }
   return term;
 }
@@ -159,15 +165,21 @@ const Eigen::VectorXd& FnnNetwork::forward(const Eigen::Ref<const Eigen::VectorX
     return out_;
   }
 #endif
-  if (shape_.membership == MembershipKind::kFnn5) {
-    for (int i = 0; i < n; ++i) {
-      for (int j = 0; j < shape_.terms; ++j) {
-        // Between extrema refreshes a trained term can overshoot [0, 1] a little.
-        const double v = fnn5_term(i, j).value(u_(i));
-        const double c = std::clamp(v, 0.0, 1.0);
-        fnn5_clamped_[static_cast<std::size_t>(i * shape_.terms + j)] = c != v ? 1 : 0;
-        mu_(i, j) = c;
-      }
+  if (!fnn5_.empty()) {
+    // Mixed network: the Gaussian rows as the all-Gaussian network computes
+    // them (the FNN5 rows' values are overwritten below).
+    if (!shape_.all_fnn5()) {
+      for (int j = 0; j < shape_.terms; ++j) mu_.col(j) = u_;
+      mu_.array() = (-((mu_.array() - params_.centre.array()) / params_.sigma.array()).square()).exp();
+    }
+    const int t = shape_.terms;
+    for (int row = 0; row < static_cast<int>(fnn5_.size()); ++row) {
+      const int i = fnn5_input_[static_cast<std::size_t>(row / t)];
+      // Between extrema refreshes a trained term can overshoot [0, 1] a little.
+      const double v = fnn5_term(row).value(u_(i));
+      const double c = std::clamp(v, 0.0, 1.0);
+      fnn5_clamped_[static_cast<std::size_t>(row)] = c != v ? 1 : 0;
+      mu_(i, row % t) = c;
     }
     fire_rules();
   } else if (kernel_ == ForwardKernel::kFixed2x7) {
@@ -326,29 +338,29 @@ void FnnNetwork::backward(const Eigen::Ref<const Eigen::VectorXd>& dj_do,
       idx[static_cast<std::size_t>(i)] = 0;
     }
   }
-  // Layers C and B.
-  if (shape_.membership == MembershipKind::kFnn5) {
-    Fnn5Gradient g;
-    for (int i = 0; i < n; ++i) {
-      double dj_du = 0.0;
+  // Layers C and B, each input by its own membership family.
+  int fnn5_rank = 0;
+  for (int i = 0; i < n; ++i) {
+    double dj_du = 0.0;
+    if (shape_.membership_of(i) == MembershipKind::kFnn5) {
+      Fnn5Gradient g;
+      const int first_row = (fnn5_rank++) * t;
       for (int j = 0; j < t; ++j) {
-        if (fnn5_clamped_[static_cast<std::size_t>(i * t + j)] != 0) continue;  // flat there
-        const Fnn5Membership& term = fnn5_term(i, j);
+        const int row = first_row + j;
+        if (fnn5_clamped_[static_cast<std::size_t>(row)] != 0) continue;  // flat there
+        const Fnn5Membership& term = fnn5_term(row);
         term.gradient(u_(i), g);
         const double dm = dmu_(i, j);
         grad.centre(i, j) = dm * g.d_centre;
         grad.sigma(i, j) = dm * g.d_sigma;
         for (int k = 0; k < kFnn5Components; ++k) {
-          grad.w23(i * t + j, k) = dm * g.d_weights[static_cast<std::size_t>(k)];
+          grad.w23(row, k) = dm * g.d_weights[static_cast<std::size_t>(k)];
         }
         dj_du += dm * term.derivative(u_(i));
       }
       grad.wa(i) = clamped_[static_cast<std::size_t>(i)] ? 0.0 : dj_du * x_used_(i);
+      continue;
     }
-    return;
-  }
-  for (int i = 0; i < n; ++i) {
-    double dj_du = 0.0;
     for (int j = 0; j < t; ++j) {
       const double s = params_.sigma(i, j);
       const double r = u_(i) - params_.centre(i, j);
@@ -377,13 +389,15 @@ void FnnNetwork::route_min_2x7(double mean_dp) noexcept {
   }
 }
 
-Fnn5Membership& FnnNetwork::fnn5_term(int i, int j) noexcept {
-  Fnn5Membership& term = fnn5_[static_cast<std::size_t>(i * shape_.terms + j)];
+Fnn5Membership& FnnNetwork::fnn5_term(int row) noexcept {
+  const int i = fnn5_input_[static_cast<std::size_t>(row / shape_.terms)];
+  const int j = row % shape_.terms;
+  Fnn5Membership& term = fnn5_[static_cast<std::size_t>(row)];
   term.set_centre(params_.centre(i, j));
   term.set_sigma(params_.sigma(i, j));
   auto w = term.weights();
   for (int k = 0; k < kFnn5Components; ++k) {
-    w[static_cast<std::size_t>(k)] = params_.w23(i * shape_.terms + j, k);
+    w[static_cast<std::size_t>(k)] = params_.w23(row, k);
   }
   return term;
 }

@@ -2,8 +2,8 @@
 // The seven-layer fuzzy neural network of Zhou, Li and Jin (2002), eqs. (3)-(9):
 //   A  x_i                                  inputs
 //   B  u_i = clamp(wa_i x_i, -U, U)         scaling (clamp: see below)
-//   C  mu_ij = exp(-(u_i - C_ij)^2 / s_ij^2) membership (MembershipKind::kFnn5:
-//      Lee-Teng's expansion e = sum_k w23_ijk g_k(u_i), normalised as eq. (22)
+//   C  mu_ij = exp(-(u_i - C_ij)^2 / s_ij^2) membership (an input whose
+//      FnnShape::membership is MembershipKind::kFnn5: Lee-Teng's expansion e = sum_k w23_ijk g_k(u_i), normalised as eq. (22)
 //      in the kNormalised form (e - e(x_lo)) / (e(x_hi) - e(x_lo)) and clamped
 //      to [0, 1]; x_lo, x_hi are the term's extrema, refreshed by
 //      refresh_fnn5_extrema(), see docs/lee-teng.md)
@@ -65,8 +65,8 @@ class FnnNetwork {
   /// FNN5: then re-locates every term's extrema (refresh_fnn5_extrema()).
   void set_params(const FnnParams& params);
 
-  // FNN5 terms (MembershipKind::kFnn5; no-ops for Gaussian terms). Term index
-  // i T + j. Each term keeps the arg-min / arg-max of its expansion over its
+  // FNN5 terms (inputs of MembershipKind::kFnn5; the others are untouched).
+  // Term index = its w23 row, FnnShape::fnn5_row(i, j). Each term keeps the arg-min / arg-max of its expansion over its
   // interval [C - 2 sigma, C + 2 sigma] (relative to C and sigma), so that its
   // value is exactly min-max normalised (eq. 22) right after a refresh and a
   // smooth function of the parameters in between. A refresh costs ~1e3 exp()
@@ -75,6 +75,7 @@ class FnnNetwork {
   void refresh_fnn5_extrema(int term) noexcept;
   void refresh_fnn5_extrema() noexcept;
   /// Term (i, j) with the current parameters and extrema (tests, tools).
+  /// Input i must be an FNN5 input; a default (all-zero) term otherwise.
   [[nodiscard]] Fnn5Membership fnn5_membership(int i, int j) const noexcept;
 
   /// Layers A-G for input `x` (n entries). Caches every layer for backward().
@@ -112,8 +113,6 @@ class FnnNetwork {
   [[nodiscard]] int term_of_rule(int rule, int input) const noexcept;
 
  private:
-  static constexpr int kMaxInputs = 4;
-
   void fire_rules() noexcept;
   void consequents() noexcept;  // layer F from p_
   void route_min_2x7(double mean_dp) noexcept;  // backward through layer D, fixed kernels
@@ -121,8 +120,8 @@ class FnnNetwork {
   template <int kTerms>
   void memberships_and_rules_fixed() noexcept;
   void fire_nearest_rule() noexcept;
-  // FNN5 terms: copy centre, sigma and w23 of term (i, j) into its evaluator.
-  Fnn5Membership& fnn5_term(int i, int j) noexcept;
+  // FNN5 terms: copy centre, sigma and w23 of the term of w23 row `row` into its evaluator.
+  Fnn5Membership& fnn5_term(int row) noexcept;
 
   FnnShape shape_;
   int rules_;
@@ -147,8 +146,9 @@ class FnnNetwork {
   Eigen::VectorXd gf_;           // dJ/df
   Eigen::VectorXd dp_;           // dJ/dp
   Eigen::MatrixXd dmu_;          // dJ/dmu
-  std::vector<Fnn5Membership> fnn5_;  // n T evaluators (kFnn5 only), synced from params_
-  std::vector<unsigned char> fnn5_clamped_;  // forward() clamped term i T + j to [0, 1]
+  std::vector<Fnn5Membership> fnn5_;  // one evaluator per w23 row, synced from params_
+  std::vector<unsigned char> fnn5_clamped_;  // forward() clamped the term of w23 row r to [0, 1]
+  std::array<int, kMaxInputs> fnn5_input_{};  // input of the k-th FNN5 input (row / T -> input)
 };
 
 }  // namespace cncfnn::core

@@ -10,8 +10,8 @@ FnnParams::FnnParams(const FnnShape& shape)
       sigma(Eigen::MatrixXd::Zero(shape.inputs, shape.terms)),
       we(Eigen::MatrixXd::Zero(shape.outputs, shape.rules())),
       wf(Eigen::VectorXd::Zero(shape.outputs)) {
-  if (shape.membership == MembershipKind::kFnn5) {
-    w23.resize(static_cast<Eigen::Index>(shape.inputs) * shape.terms, kFnn5Components);
+  if (shape.any_fnn5()) {
+    w23.resize(static_cast<Eigen::Index>(shape.fnn5_inputs()) * shape.terms, kFnn5Components);
     const Fnn5Membership gaussian(0.0, 1.0, kFnn5Components);
     for (int k = 0; k < kFnn5Components; ++k) {
       w23.col(k).setConstant(gaussian.weights()[static_cast<std::size_t>(k)]);
@@ -38,8 +38,8 @@ bool FnnParams::matches(const FnnShape& shape) const noexcept {
          centre.cols() == shape.terms && sigma.rows() == shape.inputs &&
          sigma.cols() == shape.terms && we.rows() == shape.outputs &&
          we.cols() == shape.rules() && wf.size() == shape.outputs &&
-         (shape.membership == MembershipKind::kFnn5
-              ? w23.rows() == static_cast<Eigen::Index>(shape.inputs) * shape.terms &&
+         (shape.any_fnn5()
+              ? w23.rows() == static_cast<Eigen::Index>(shape.fnn5_inputs()) * shape.terms &&
                     w23.cols() == kFnn5Components
               : w23.size() == 0);
 }

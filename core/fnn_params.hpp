@@ -18,10 +18,16 @@ struct FnnParams {
   Eigen::MatrixXd sigma;   ///< n x T membership widths, layer C (universe units)
   Eigen::MatrixXd we;      ///< m x S singleton consequents, layer F (universe units)
   Eigen::VectorXd wf;      ///< m output gains, layer G (output units per universe unit)
-  /// FNN5 terms only (MembershipKind::kFnn5): (n T) x kFnn5Components weights
-  /// of the small Gaussians of term j of input i in row i T + j; 0 x 0 for
-  /// Gaussian terms. The expansion is scale free, so FnnParams(shape) fills
-  /// every row with the fit of the plain Gaussian (core/fnn5_membership.hpp).
+  /// FNN5 terms only: the weights of the kFnn5Components small Gaussians of
+  /// each term of each FNN5 input, one row per term, and rows for those terms
+  /// only (compact): term j of input i is row FnnShape::fnn5_row(i, j) =
+  /// (FNN5 inputs before i) T + j, so (f T) x kFnn5Components for f FNN5
+  /// inputs, and 0 x 0 when every input is Gaussian. With every input FNN5
+  /// that is row i T + j, the layout of model format 1. Compact rather than
+  /// n T rows with unused Gaussian rows: no dead parameters in the learner's
+  /// bound, in snapshots or in model files. The expansion is scale free, so
+  /// FnnParams(shape) fills every row with the fit of the plain Gaussian
+  /// (core/fnn5_membership.hpp).
   Eigen::MatrixXd w23;
 
   FnnParams() = default;
@@ -31,7 +37,7 @@ struct FnnParams {
   [[nodiscard]] bool all_finite() const noexcept;
   /// Sets every entry to zero without reallocating.
   void set_zero() noexcept;
-  /// Same sizes as `shape` asks for.
+  /// Same sizes as `shape` asks for (w23: rows for its FNN5 inputs only).
   [[nodiscard]] bool matches(const FnnShape& shape) const noexcept;
 };
 

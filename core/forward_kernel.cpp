@@ -14,8 +14,7 @@ bool cpu_has_avx2_fma() noexcept {
 
 namespace {
 bool is_gaussian_min_2x7(const FnnShape& s) noexcept {
-  return s.inputs == 2 && s.terms == 7 && s.tnorm == TNorm::kMin &&
-         s.membership == MembershipKind::kGaussian;
+  return s.inputs == 2 && s.terms == 7 && s.tnorm == TNorm::kMin && !s.any_fnn5();  // every input Gaussian
 }
 }  // namespace
 

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <limits>
 #include <random>
+#include <string>
 
 #include "core/fnn_defaults.hpp"
 
@@ -297,9 +298,9 @@ TEST(CombinedLearner, EbpWithFnn5TermsAndZeroW23RateKeepsTheComponentWeights) {
   EXPECT_GT((net.params().centre - p.centre).cwiseAbs().maxCoeff(), 0.0);
 }
 
-FnnNetwork fnn5_network(unsigned seed) {
+FnnNetwork fnn5_network(unsigned seed, InputMemberships kinds = MembershipKind::kFnn5) {
   FnnShape s;
-  s.membership = MembershipKind::kFnn5;
+  s.membership = kinds;
   FnnParams p = default_params(s, std::vector<double>{1.0, 1.0}, std::vector<double>{1.0});
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> jitter(-0.1, 0.1);
@@ -357,64 +358,76 @@ TEST(CombinedLearner, W23StepIsTheRateTimesTheFiniteDifferenceGradientOfTheCost)
   EXPECT_GT(nonzero, 50);  // the check saw real gradients, not only zeros
 }
 
+// The FNN5 networks of the tests below: every input FNN5, and the two mixed ones.
+const std::array<InputMemberships, 3> kFnn5Networks = {
+    MembershipKind::kFnn5, InputMemberships::per_input({MembershipKind::kGaussian, MembershipKind::kFnn5}),
+    InputMemberships::per_input({MembershipKind::kFnn5, MembershipKind::kGaussian})};
+
+std::string kinds_name(const FnnNetwork& net) { return membership_list(net.shape()); }
+
 // Theorem 1 extended by the w23 share: B = sum_p eta_p (do/dw_p)^2 < 2 on every
 // update, with rates 5x too large, recovered independently from the actual
 // parameter change: dw_p = eta_p e do/dw_p, so sum_p dw_p do/dw_p / e = B.
-TEST(CombinedLearner, JointBoundWithTheW23ShareHoldsOnEveryUpdateOfALongRandomRun) {
-  for (auto mode : {RateMode::kFixed, RateMode::kOptimal}) {
-    FnnNetwork net = fnn5_network(11);
-    CombinedLearningConfig c;
-    c.rate_mode = mode;
-    c.eta_wa = c.eta_centre = c.eta_sigma = c.eta_wf = c.eta_w23 = 5.0;
-    c.eps_ebp = 1e-12;  // stay in EBP
-    c.eps_sn = 1e-13;
-    // Loose guards, so that most updates are pure gradient steps to recover B from.
-    c.min_sigma = 1e-3;
-    c.min_centre_gap = 0.0;
-    c.gain_ratio_min = 1e-3;
-    c.gain_ratio_max = 1e3;
-    CombinedLearner learner(net, c);
-    const FnnParams start = net.params();
-    std::mt19937 rng(13);
-    std::uniform_real_distribution<double> u(-6.5, 6.5);
-    FnnParams g(net.shape());
-    Eigen::VectorXd one = Eigen::VectorXd::Ones(1);
-    int recovered = 0, limited = 0;
-    double worst = 0.0;
-    for (int k = 0; k < 6000; ++k) {
-      const Eigen::Vector2d x(u(rng), u(rng));
-      Eigen::VectorXd e(1);
-      e(0) = target(x) - net.forward(x)(0);
-      net.backward(one, g);  // do/dw at the pre-step parameters
-      const FnnParams before = net.params();
-      const LearnResult r = learner.learn(net, e);
-      ASSERT_EQ(r.phase, LearningPhase::kEbp);
-      ASSERT_TRUE(net.params().all_finite());
-      if (!r.updated) continue;
-      ASSERT_LT(r.bound, 2.0) << "step " << k;
-      if ((r.flags & kControllerFlagRateLimited) != 0) ++limited;
-      if ((r.flags & kControllerFlagParamClamped) != 0 || std::abs(e(0)) < 1e-9) continue;
-      const FnnParams& now = net.params();
-      const double s = ((now.wa - before.wa).dot(g.wa) +
-                        ((now.centre - before.centre).array() * g.centre.array()).sum() +
-                        ((now.sigma - before.sigma).array() * g.sigma.array()).sum() +
-                        (now.wf - before.wf).dot(g.wf) +
-                        ((now.w23 - before.w23).array() * g.w23.array()).sum()) /
-                       e(0);
-      ASSERT_LT(s, 2.0) << "step " << k;
-      EXPECT_NEAR(s, r.bound, 1e-9 * (1.0 + r.bound)) << "step " << k;
-      worst = std::max(worst, s);
-      ++recovered;
+
+TEST(CombinedLearner, JointBoundWithTheW23ShareHoldsOnEveryUpdateOfALongRandomRunAllFnn5AndMixed) {
+  for (const InputMemberships& kinds : kFnn5Networks) {
+    for (auto mode : {RateMode::kFixed, RateMode::kOptimal}) {
+      FnnNetwork net = fnn5_network(11, kinds);
+      SCOPED_TRACE(kinds_name(net));
+      CombinedLearningConfig c;
+      c.rate_mode = mode;
+      c.eta_wa = c.eta_centre = c.eta_sigma = c.eta_wf = c.eta_w23 = 5.0;
+      c.eps_ebp = 1e-12;  // stay in EBP
+      c.eps_sn = 1e-13;
+      // Loose guards, so that most updates are pure gradient steps to recover B from.
+      c.min_sigma = 1e-3;
+      c.min_centre_gap = 0.0;
+      c.gain_ratio_min = 1e-3;
+      c.gain_ratio_max = 1e3;
+      CombinedLearner learner(net, c);
+      const FnnParams start = net.params();
+      std::mt19937 rng(13);
+      std::uniform_real_distribution<double> u(-6.5, 6.5);
+      FnnParams g(net.shape());
+      Eigen::VectorXd one = Eigen::VectorXd::Ones(1);
+      int recovered = 0, limited = 0;
+      double worst = 0.0;
+      for (int k = 0; k < 6000; ++k) {
+        const Eigen::Vector2d x(u(rng), u(rng));
+        Eigen::VectorXd e(1);
+        e(0) = target(x) - net.forward(x)(0);
+        net.backward(one, g);  // do/dw at the pre-step parameters
+        const FnnParams before = net.params();
+        const LearnResult r = learner.learn(net, e);
+        ASSERT_EQ(r.phase, LearningPhase::kEbp);
+        ASSERT_TRUE(net.params().all_finite());
+        if (!r.updated) continue;
+        ASSERT_LT(r.bound, 2.0) << "step " << k;
+        if ((r.flags & kControllerFlagRateLimited) != 0) ++limited;
+        if ((r.flags & kControllerFlagParamClamped) != 0 || std::abs(e(0)) < 1e-9) continue;
+        const FnnParams& now = net.params();
+        const double s = ((now.wa - before.wa).dot(g.wa) +
+                          ((now.centre - before.centre).array() * g.centre.array()).sum() +
+                          ((now.sigma - before.sigma).array() * g.sigma.array()).sum() +
+                          (now.wf - before.wf).dot(g.wf) +
+                          ((now.w23 - before.w23).array() * g.w23.array()).sum()) /
+                         e(0);
+        ASSERT_LT(s, 2.0) << "step " << k;
+        EXPECT_NEAR(s, r.bound, 1e-9 * (1.0 + r.bound)) << "step " << k;
+        worst = std::max(worst, s);
+        ++recovered;
+      }
+      // With 5x rates the fixed mode often pushes centres into the universe edge
+      // (guard acts, B not recoverable); the steps in between still count
+      // (147 of them in the least lucky case, Gaussian e with FNN5 ec, optimal).
+      EXPECT_GT(recovered, 100);
+      if (mode == RateMode::kFixed) {
+        EXPECT_GT(limited, 400);  // the cap really acted
+      }
+      EXPECT_GT((net.params().w23 - start.w23).cwiseAbs().maxCoeff(), 0.05);  // w23 really trained
+      std::printf("%s mode %d: %d updates recovered, largest B %.6f\n", kinds_name(net).c_str(),
+                  static_cast<int>(mode), recovered, worst);
     }
-    // With 5x rates the fixed mode often pushes centres into the universe edge
-    // (guard acts, B not recoverable); the steps in between still count.
-    EXPECT_GT(recovered, 400);
-    if (mode == RateMode::kFixed) {
-      EXPECT_GT(limited, 400);  // the cap really acted
-    }
-    EXPECT_GT((net.params().w23 - start.w23).cwiseAbs().maxCoeff(), 0.05);  // w23 really trained
-    std::printf("mode %d: %d updates recovered, largest B %.6f\n", static_cast<int>(mode), recovered,
-                worst);
   }
 }
 
@@ -477,48 +490,101 @@ TEST(CombinedLearner, TrainingW23FitsWhatGaussianTermsCannot) {
   }
 }
 
-// Eq. (22) in the Zhou network: after the long run above every FNN5 term is
-// within [0, 1] on its whole interval [C - 2 sigma, C + 2 sigma] up to the
-// drift since its last round-robin refresh, and exactly after a refresh.
-TEST(CombinedLearner, EveryFnn5MembershipStaysInTheUnitIntervalAfterALongTrainingRun) {
-  FnnNetwork net = fnn5_network(17);
-  CombinedLearningConfig c;
-  c.eps_ebp = 1e-12;
-  c.eps_sn = 1e-13;
-  CombinedLearner learner(net, c);
-  const Eigen::MatrixXd start = net.params().w23;
-  std::mt19937 rng(19);
-  std::uniform_real_distribution<double> u(-6.5, 6.5);
-  for (int k = 0; k < 20000; ++k) {
-    const Eigen::Vector2d x(u(rng), u(rng));
-    Eigen::VectorXd e(1);
-    e(0) = target(x) + std::sin(2.0 * x(0)) - net.forward(x)(0);
-    learner.learn(net, e);
-  }
-  EXPECT_GT((net.params().w23 - start).cwiseAbs().maxCoeff(), 0.1);  // terms really reshaped
-  auto excursion = [&net]() {
-    double worst = 0.0, lo = 1e9, hi = -1e9;
-    for (int i = 0; i < 2; ++i) {
-      for (int j = 0; j < 7; ++j) {
-        const Fnn5Membership m = net.fnn5_membership(i, j);
-        for (int p = 0; p <= 4000; ++p) {
-          const double v = m.value(m.lower() + (m.upper() - m.lower()) * p / 4000.0);
-          worst = std::max({worst, -v, v - 1.0});
-          lo = std::min(lo, v);
-          hi = std::max(hi, v);
+// Eq. (22) in the Zhou network: after a long run every FNN5 term is within
+// [0, 1] on its whole interval [C - 2 sigma, C + 2 sigma] up to the drift since
+// its last round-robin refresh, and exactly after a refresh. All-FNN5 and both
+// mixed networks (the round robin covers the FNN5 terms only).
+TEST(CombinedLearner, EveryFnn5MembershipStaysInTheUnitIntervalAfterALongTrainingRunAllFnn5AndMixed) {
+  for (const InputMemberships& kinds : kFnn5Networks) {
+    FnnNetwork net = fnn5_network(17, kinds);
+    SCOPED_TRACE(kinds_name(net));
+    CombinedLearningConfig c;
+    c.eps_ebp = 1e-12;
+    c.eps_sn = 1e-13;
+    CombinedLearner learner(net, c);
+    const Eigen::MatrixXd start = net.params().w23;
+    std::mt19937 rng(19);
+    std::uniform_real_distribution<double> u(-6.5, 6.5);
+    for (int k = 0; k < 20000; ++k) {
+      const Eigen::Vector2d x(u(rng), u(rng));
+      Eigen::VectorXd e(1);
+      e(0) = target(x) + std::sin(2.0 * x(0)) - net.forward(x)(0);
+      learner.learn(net, e);
+    }
+    EXPECT_EQ(net.fnn5_term_count(), net.shape().fnn5_inputs() * 7);
+    EXPECT_GT((net.params().w23 - start).cwiseAbs().maxCoeff(), 0.1);  // terms really reshaped
+    auto excursion = [&net]() {
+      double worst = 0.0, lo = 1e9, hi = -1e9;
+      for (int i = 0; i < 2; ++i) {
+        if (net.shape().membership_of(i) != MembershipKind::kFnn5) continue;
+        for (int j = 0; j < 7; ++j) {
+          const Fnn5Membership m = net.fnn5_membership(i, j);
+          for (int p = 0; p <= 4000; ++p) {
+            const double v = m.value(m.lower() + (m.upper() - m.lower()) * p / 4000.0);
+            worst = std::max({worst, -v, v - 1.0});
+            lo = std::min(lo, v);
+            hi = std::max(hi, v);
+          }
         }
       }
+      return std::array<double, 3>{worst, lo, hi};
+    };
+    const auto stale = excursion();
+    net.refresh_fnn5_extrema();
+    const auto fresh = excursion();
+    std::printf("%s outside [0, 1]: %.3g before the final refresh, %.3g after\n", kinds_name(net).c_str(),
+                stale[0], fresh[0]);
+    EXPECT_LT(stale[0], 0.02);
+    EXPECT_LT(fresh[0], 1e-12);
+    EXPECT_NEAR(fresh[1], 0.0, 1e-6);  // tight: the range really is [0, 1]
+    EXPECT_NEAR(fresh[2], 1.0, 1e-6);
+  }
+}
+
+// A mixed network trains: CL (SN on We, EBP on centres, widths and the FNN5
+// input's w23) fits a smooth target on a 21 x 21 grid from Table 1's rule
+// table, and the FNN5 input's component weights really move.
+TEST(CombinedLearner, MixedNetworksFitASmoothTargetOnAGrid) {
+  for (std::size_t n = 1; n < kFnn5Networks.size(); ++n) {
+    FnnShape s;
+    s.membership = kFnn5Networks[n];
+    SCOPED_TRACE(membership_list(s));
+    FnnNetwork net(s, default_params(s, std::vector<double>{1.0, 1.0}, std::vector<double>{1.0}));
+    const Eigen::MatrixXd w23_start = net.params().w23;
+    CombinedLearningConfig c;
+    c.rate_mode = RateMode::kFixed;
+    c.eta_wa = c.eta_wf = 0.0;
+    c.eta_centre = c.eta_sigma = 1e-2;
+    c.eta_w23 = 0.1;
+    CombinedLearner learner(net, c);
+    auto f = [](const Eigen::Vector2d& x) { return target(x) + std::sin(x(0)); };
+    std::vector<Eigen::Vector2d> xs;
+    for (int a = 0; a <= 20; ++a) {
+      for (int b = 0; b <= 20; ++b) xs.emplace_back(-5.0 + 0.5 * a, -5.0 + 0.5 * b);
     }
-    return std::array<double, 3>{worst, lo, hi};
-  };
-  const auto stale = excursion();
-  net.refresh_fnn5_extrema();
-  const auto fresh = excursion();
-  std::printf("outside [0, 1]: %.3g before the final refresh, %.3g after\n", stale[0], fresh[0]);
-  EXPECT_LT(stale[0], 0.02);
-  EXPECT_LT(fresh[0], 1e-12);
-  EXPECT_NEAR(fresh[1], 0.0, 1e-6);  // tight: the range really is [0, 1]
-  EXPECT_NEAR(fresh[2], 1.0, 1e-6);
+    auto mse = [&]() {
+      double sum = 0.0;
+      for (const auto& x : xs) sum += std::pow(f(x) - net.forward(x)(0), 2);
+      return sum / static_cast<double>(xs.size());
+    };
+    const double before = mse();
+    std::mt19937 rng(1);
+    Eigen::VectorXd e(1);
+    for (int epoch = 0; epoch < 20; ++epoch) {
+      std::shuffle(xs.begin(), xs.end(), rng);
+      for (const auto& x : xs) {
+        e(0) = f(x) - net.forward(x)(0);
+        learner.sn_step(net, e);
+        e(0) = f(x) - net.forward(x)(0);
+        const LearnResult r = learner.ebp_step(net, e);
+        ASSERT_LT(r.bound, 2.0);
+      }
+    }
+    const double after = mse();
+    std::printf("%s: grid MSE %.4g before, %.4g after 20 epochs\n", membership_list(s).c_str(), before, after);
+    EXPECT_LT(after, 1e-3 * before);
+    EXPECT_GT((net.params().w23 - w23_start).cwiseAbs().maxCoeff(), 0.01);
+  }
 }
 
 }  // namespace

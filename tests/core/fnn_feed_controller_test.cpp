@@ -7,6 +7,7 @@
 #include <cmath>
 #include <deque>
 #include <limits>
+#include <string>
 
 namespace cncfnn::core {
 namespace {
@@ -234,6 +235,39 @@ TEST(FnnFeedController, WarmStartLoadsALearnedModel) {
   FnnModel wrong = a.model();
   wrong.shape.inputs = 3;
   EXPECT_THROW(b.load_model(wrong), std::invalid_argument);
+}
+
+// The model check compares the membership kind of each input: a mixed model
+// loads into a controller of the same mix only, and the message names both.
+TEST(FnnFeedController, WarmStartChecksTheMembershipOfEachInput) {
+  const InputMemberships mixed = InputMemberships::per_input({MembershipKind::kGaussian, MembershipKind::kFnn5});
+  FnnFeedControllerConfig c;
+  c.membership = mixed;
+  FnnFeedController a(c);
+  for (int k = 0; k < 200; ++k) {
+    FeedControlInput in{750.0 + 200.0 * std::sin(0.1 * k), 750.0, 100.0, 0.008, true};
+    (void)a.step(in);
+  }
+  const FnnModel m = a.model();
+  EXPECT_EQ(m.params.w23.rows(), 7);  // rows for ec's terms only
+  FnnFeedController same(c);
+  same.load_model(m);
+  EXPECT_EQ(same.network().params().w23, a.network().params().w23);
+  for (const InputMemberships other :
+       {InputMemberships(MembershipKind::kFnn5), InputMemberships(MembershipKind::kGaussian),
+        InputMemberships::per_input({MembershipKind::kFnn5, MembershipKind::kGaussian})}) {
+    FnnFeedControllerConfig oc;
+    oc.membership = other;
+    FnnFeedController b(oc);
+    try {
+      b.load_model(m);
+      ADD_FAILURE() << "loaded a gaussian,fnn5 model into " << membership_list(b.network().shape());
+    } catch (const std::invalid_argument& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("membership gaussian,fnn5)"), std::string::npos) << what;
+      EXPECT_NE(what.find("membership " + membership_list(b.network().shape()) + ")"), std::string::npos) << what;
+    }
+  }
 }
 
 TEST(FnnFeedControllerConfig, ProblemsNameTheField) {

@@ -203,15 +203,16 @@ double numeric_derivative(FnnNetwork& net, const Eigen::VectorXd& x, int k, doub
 }
 
 /// Checks every analytic dJ/dw against central differences for J = c' o.
-/// With FNN5 terms (Lee-Teng) the small-Gaussian weights w23 are checked too.
+/// With FNN5 terms (Lee-Teng) on some or all inputs the small-Gaussian
+/// weights w23 of those inputs' terms are checked too.
 void check_gradients(TNorm tn, int n, int m, unsigned seed,
-                     MembershipKind kind = MembershipKind::kGaussian) {
+                     InputMemberships kinds = MembershipKind::kGaussian) {
   std::mt19937 rng(seed);
   FnnShape s = shape_of(n, n == 3 ? 5 : 7, m, tn);
-  s.membership = kind;
+  s.membership = kinds;
   FnnParams params = random_params(s, rng);
-  if (kind == MembershipKind::kFnn5) {
-    ASSERT_EQ(params.w23.rows(), n * s.terms);
+  if (s.any_fnn5()) {
+    ASSERT_EQ(params.w23.rows(), s.fnn5_inputs() * s.terms);
     std::uniform_real_distribution<double> jitter(-0.15, 0.15);
     for (Eigen::Index r = 0; r < params.w23.rows(); ++r) {
       for (Eigen::Index k = 0; k < params.w23.cols(); ++k) params.w23(r, k) += jitter(rng);
@@ -243,10 +244,9 @@ void check_gradients(TNorm tn, int n, int m, unsigned seed,
       for (int j = 0; j < s.terms; ++j) {
         expect(g.centre(i, j), cost(p.centre(i, j), h), "centre");
         expect(g.sigma(i, j), cost(p.sigma(i, j), h), "sigma");
-        if (kind == MembershipKind::kFnn5) {
-          for (int k = 0; k < kFnn5Components; ++k) {
-            expect(g.w23(i * s.terms + j, k), cost(p.w23(i * s.terms + j, k), h), "w23");
-          }
+        const int row = s.fnn5_row(i, j);
+        for (int k = 0; k < kFnn5Components && row >= 0; ++k) {
+          expect(g.w23(row, k), cost(p.w23(row, k), h), "w23");
         }
       }
     }
@@ -256,7 +256,7 @@ void check_gradients(TNorm tn, int n, int m, unsigned seed,
     }
     net.forward(x);
   }
-  EXPECT_GT(checked, kind == MembershipKind::kFnn5 ? 500 : 100);
+  EXPECT_GT(checked, s.any_fnn5() ? 500 : 100);
 }
 
 TEST(FnnNetworkGradient, MinTNormMatchesFiniteDifferencesSingleOutput) { check_gradients(TNorm::kMin, 2, 1, 1); }
@@ -342,6 +342,120 @@ TEST(FnnNetworkGradient, Fnn5TermsMinTNormMatchFiniteDifferences) {
 }
 TEST(FnnNetworkGradient, Fnn5TermsProductTNormThreeInputsTwoOutputsMatchFiniteDifferences) {
   check_gradients(TNorm::kProduct, 3, 2, 22, MembershipKind::kFnn5);
+}
+// Mixed networks: each input's terms by their own family, w23 rows only for the FNN5 inputs.
+constexpr auto kG = MembershipKind::kGaussian;
+constexpr auto kF = MembershipKind::kFnn5;
+TEST(FnnNetworkGradient, MixedGaussianThenFnn5MinTNormMatchFiniteDifferences) {
+  check_gradients(TNorm::kMin, 2, 1, 24, InputMemberships::per_input({kG, kF}));
+}
+TEST(FnnNetworkGradient, MixedFnn5ThenGaussianMinTNormMatchFiniteDifferences) {
+  check_gradients(TNorm::kMin, 2, 1, 25, InputMemberships::per_input({kF, kG}));
+}
+TEST(FnnNetworkGradient, MixedGaussianThenFnn5ProductTNormMatchFiniteDifferences) {
+  check_gradients(TNorm::kProduct, 2, 1, 26, InputMemberships::per_input({kG, kF}));
+}
+TEST(FnnNetworkGradient, MixedThreeInputsTwoOutputsProductTNormMatchFiniteDifferences) {
+  check_gradients(TNorm::kProduct, 3, 2, 27, InputMemberships::per_input({kF, kG, kF}));
+}
+
+TEST(FnnShape, Fnn5RowsCountOnlyTheFnn5InputsInInputOrder) {
+  FnnShape s = shape_of(3, 5, 1, TNorm::kMin);
+  s.membership = InputMemberships::per_input({kF, kG, kF});
+  EXPECT_TRUE(s.any_fnn5());
+  EXPECT_FALSE(s.all_fnn5());
+  EXPECT_EQ(s.fnn5_inputs(), 2);
+  EXPECT_EQ(s.fnn5_row(0, 3), 3);
+  EXPECT_EQ(s.fnn5_row(1, 3), -1);
+  EXPECT_EQ(s.fnn5_row(2, 3), 8);
+  EXPECT_EQ(FnnParams(s).w23.rows(), 10);
+  EXPECT_TRUE(FnnParams(s).matches(s));
+  FnnShape all = s;
+  all.membership = kF;
+  EXPECT_FALSE(FnnParams(s).matches(all));  // 10 rows, all-FNN5 needs 15
+  FnnShape none = s;
+  none.membership = kG;
+  EXPECT_EQ(FnnParams(none).w23.size(), 0);
+  EXPECT_FALSE(FnnParams(s).matches(none));
+  EXPECT_EQ(membership_list(s), "fnn5,gaussian,fnn5");
+}
+
+TEST(FnnShape, EqualityComparesTheMembershipOfTheShapesInputsOnly) {
+  FnnShape a = shape_of(2, 7, 1, TNorm::kMin);
+  FnnShape b = a;
+  a.membership = kF;                                           // all four slots FNN5
+  b.membership = InputMemberships::per_input({kF, kF});  // slots 2, 3 Gaussian
+  EXPECT_EQ(a, b);
+  b.membership.set(1, kG);
+  EXPECT_NE(a, b);
+}
+
+// A network given "Gaussian" for every input, one input at a time, is today's
+// Gaussian network: the same kernel and the same bits in every layer and gradient.
+TEST(FnnNetwork, PerInputChoiceWithEveryInputGaussianIsBitIdenticalToTheGaussianNetwork) {
+  for (const FnnShape base : {shape_of(2, 7, 1, TNorm::kMin), shape_of(3, 5, 2, TNorm::kProduct)}) {
+    std::mt19937 rng(31);
+    FnnShape per_input = base;
+    for (int i = 0; i < base.inputs; ++i) per_input.membership.set(i, kG);
+    const FnnParams p = random_params(base, rng);
+    FnnNetwork a(base, p);
+    FnnNetwork b(per_input, p);
+    EXPECT_EQ(a.kernel(), b.kernel());
+    EXPECT_EQ(b.fnn5_term_count(), 0);
+    std::uniform_real_distribution<double> ux(-7.0, 7.0);
+    Eigen::VectorXd seed = Eigen::VectorXd::Ones(base.outputs);
+    for (int trial = 0; trial < 40; ++trial) {
+      Eigen::VectorXd x(base.inputs);
+      for (int i = 0; i < base.inputs; ++i) x(i) = ux(rng);
+      const Eigen::VectorXd oa = a.forward(x);
+      const Eigen::VectorXd ob = b.forward(x);
+      EXPECT_TRUE(oa == ob) << trial;
+      EXPECT_TRUE(a.membership() == b.membership()) << trial;
+      FnnParams ga(base), gb(per_input);
+      a.backward(seed, ga);
+      b.backward(seed, gb);
+      EXPECT_TRUE(ga.wa == gb.wa && ga.centre == gb.centre && ga.sigma == gb.sigma && ga.we == gb.we &&
+                  ga.wf == gb.wf)
+          << trial;
+    }
+  }
+}
+
+// In a mixed network the Gaussian input's memberships are exactly the
+// Gaussian network's and the FNN5 input's exactly the all-FNN5 network's.
+TEST(FnnNetwork, MixedNetworkTakesEachInputsMembershipsFromItsOwnFamily) {
+  std::mt19937 rng(32);
+  const FnnShape gauss = shape_of(2, 7, 1, TNorm::kMin);
+  const FnnParams pg = random_params(gauss, rng);
+  for (int fnn5_input = 0; fnn5_input < 2; ++fnn5_input) {
+    FnnShape mixed = gauss;
+    mixed.membership.set(fnn5_input, kF);
+    FnnShape all = gauss;
+    all.membership = kF;
+    FnnParams pm(mixed), pa(all);
+    for (FnnParams* q : {&pm, &pa}) {
+      q->wa = pg.wa;
+      q->centre = pg.centre;
+      q->sigma = pg.sigma;
+      q->we = pg.we;
+      q->wf = pg.wf;
+    }
+    pa.w23.block(fnn5_input * 7, 0, 7, kFnn5Components) = pm.w23;
+    FnnNetwork g(gauss, pg), m(mixed, pm), f(all, pa);
+    g.set_kernel(ForwardKernel::kGeneric);  // the generic path's exp, as the mixed network's Gaussian rows
+    EXPECT_EQ(m.kernel(), ForwardKernel::kGeneric);
+    EXPECT_EQ(m.fnn5_term_count(), 7);
+    std::uniform_real_distribution<double> ux(-5.0, 5.0);
+    for (int trial = 0; trial < 30; ++trial) {
+      const Eigen::Vector2d x(ux(rng), ux(rng));
+      g.forward(x);
+      m.forward(x);
+      f.forward(x);
+      const int gaussian_input = 1 - fnn5_input;
+      EXPECT_TRUE(m.membership().row(gaussian_input) == g.membership().row(gaussian_input)) << trial;
+      EXPECT_TRUE(m.membership().row(fnn5_input) == f.membership().row(fnn5_input)) << trial;
+    }
+  }
 }
 
 // Untrained FNN5 parameters give the Gaussian network's memberships under

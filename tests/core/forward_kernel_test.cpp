@@ -182,12 +182,14 @@ TEST(ForwardKernel, DefaultShapePicksAvx2WhereTheCpuHasItElseTheFixedKernel) {
   EXPECT_EQ(FnnNetwork(default_shape(2)).kernel(), net.kernel());  // several outputs too
 }
 
-TEST(ForwardKernel, OtherShapesAndFnn5UseTheGenericKernelAndRefuseTheFastOnes) {
-  std::vector<FnnShape> shapes(4, default_shape());
+TEST(ForwardKernel, OtherShapesAndFnn5OnAnyInputUseTheGenericKernelAndRefuseTheFastOnes) {
+  std::vector<FnnShape> shapes(6, default_shape());
   shapes[0].tnorm = TNorm::kProduct;
   shapes[1].inputs = 3;
   shapes[2].terms = 5;
   shapes[3].membership = MembershipKind::kFnn5;
+  shapes[4].membership.set(0, MembershipKind::kFnn5);  // mixed: FNN5 e, Gaussian ec
+  shapes[5].membership.set(1, MembershipKind::kFnn5);  // and the reverse
   for (const auto& s : shapes) {
     FnnNetwork net(s);
     EXPECT_EQ(net.kernel(), ForwardKernel::kGeneric);

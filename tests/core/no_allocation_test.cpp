@@ -54,50 +54,61 @@ TEST(NoAllocation, ForwardEbpAndSnStepsAllocateNothingOver100kSteps) {
   }
 }
 
-// FNN5 terms (Lee-Teng): forward, backward, EBP with w23 and the round-robin
-// extrema refresh, SN, and a full extrema refresh allocate nothing.
-TEST(NoAllocation, Fnn5ForwardLearningStepsAndExtremaRefreshAllocateNothing) {
-  for (auto tn : {TNorm::kMin, TNorm::kProduct}) {
-    FnnShape s;
-    s.tnorm = tn;
-    s.membership = MembershipKind::kFnn5;
-    FnnNetwork net(s, default_params(s, std::vector<double>{1.0, 1.0}, std::vector<double>{1.0}));
-    CombinedLearner learner(net, CombinedLearningConfig{});
-    Eigen::VectorXd x(2), e(1);
-    std::mt19937 rng(2);
-    std::uniform_real_distribution<double> u(-7.0, 7.0);
-    const Eigen::MatrixXd start = net.params().w23;
-    test::arm_allocation_counter();
-    for (int k = 0; k < 20000; ++k) {
-      for (int i = 0; i < 2; ++i) x(i) = u(rng);
-      const double o = net.forward(x)(0);
-      e(0) = std::sin(x(0)) - o;
-      if (k % 3 == 0) {
-        learner.ebp_step(net, e);
-      } else if (k % 3 == 1) {
-        learner.sn_step(net, e);
-      } else {
-        learner.learn(net, e);
+// FNN5 terms (Lee-Teng) on every input and on one of the two (mixed):
+// forward, backward, EBP with w23 and the round-robin extrema refresh, SN,
+// and a full extrema refresh allocate nothing.
+TEST(NoAllocation, Fnn5AndMixedForwardLearningStepsAndExtremaRefreshAllocateNothing) {
+  const InputMemberships kinds[] = {
+      MembershipKind::kFnn5, InputMemberships::per_input({MembershipKind::kGaussian, MembershipKind::kFnn5}),
+      InputMemberships::per_input({MembershipKind::kFnn5, MembershipKind::kGaussian})};
+  for (const InputMemberships& kind : kinds) {
+    for (auto tn : {TNorm::kMin, TNorm::kProduct}) {
+      FnnShape s;
+      s.tnorm = tn;
+      s.membership = kind;
+      FnnNetwork net(s, default_params(s, std::vector<double>{1.0, 1.0}, std::vector<double>{1.0}));
+      CombinedLearner learner(net, CombinedLearningConfig{});
+      Eigen::VectorXd x(2), e(1);
+      std::mt19937 rng(2);
+      std::uniform_real_distribution<double> u(-7.0, 7.0);
+      const Eigen::MatrixXd start = net.params().w23;
+      test::arm_allocation_counter();
+      for (int k = 0; k < 20000; ++k) {
+        for (int i = 0; i < 2; ++i) x(i) = u(rng);
+        const double o = net.forward(x)(0);
+        e(0) = std::sin(x(0)) - o;
+        if (k % 3 == 0) {
+          learner.ebp_step(net, e);
+        } else if (k % 3 == 1) {
+          learner.sn_step(net, e);
+        } else {
+          learner.learn(net, e);
+        }
+        if (k % 5000 == 0) net.refresh_fnn5_extrema();
       }
-      if (k % 5000 == 0) net.refresh_fnn5_extrema();
+      EXPECT_EQ(test::disarm_allocation_counter(), 0u) << "t-norm " << to_string(tn) << ", "
+                                                       << membership_list(s);
+      EXPECT_NE(net.params().w23, start);  // the w23 path really ran
     }
-    EXPECT_EQ(test::disarm_allocation_counter(), 0u) << "t-norm " << to_string(tn);
-    EXPECT_NE(net.params().w23, start);  // the w23 path really ran
   }
 }
 
-TEST(NoAllocation, FeedControllerWithFnn5TermsStepsWithoutAllocating) {
-  FnnFeedControllerConfig cfg;
-  cfg.membership = MembershipKind::kFnn5;
-  FnnFeedController ctl(cfg);
-  double force = 0, ov = 100;
-  test::arm_allocation_counter();
-  for (int k = 0; k < 20000; ++k) {
-    force += 0.3 * (7.5 * ov * (k % 5000 < 2500 ? 1.0 : 1.4) - force);
-    FeedControlInput in{force, 750.0, ov, 0.008, true};
-    ov = ctl.step(in).override_pct;
+TEST(NoAllocation, FeedControllerWithFnn5OrMixedTermsStepsWithoutAllocating) {
+  for (const InputMemberships kind :
+       {InputMemberships(MembershipKind::kFnn5),
+        InputMemberships::per_input({MembershipKind::kGaussian, MembershipKind::kFnn5})}) {
+    FnnFeedControllerConfig cfg;
+    cfg.membership = kind;
+    FnnFeedController ctl(cfg);
+    double force = 0, ov = 100;
+    test::arm_allocation_counter();
+    for (int k = 0; k < 20000; ++k) {
+      force += 0.3 * (7.5 * ov * (k % 5000 < 2500 ? 1.0 : 1.4) - force);
+      FeedControlInput in{force, 750.0, ov, 0.008, true};
+      ov = ctl.step(in).override_pct;
+    }
+    EXPECT_EQ(test::disarm_allocation_counter(), 0u) << membership_list(ctl.network().shape());
   }
-  EXPECT_EQ(test::disarm_allocation_counter(), 0u);
 }
 
 TEST(NoAllocation, CopyingTheCovarianceIntoAPresizedMatrixAllocatesNothing) {
