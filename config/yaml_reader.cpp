@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -200,6 +201,69 @@ int ConfigNode::read_choice(std::string_view key, const std::vector<std::string_
   }
   state_->add(v.Mark(), key_path(key) + " = " + describe(v) + ": must be one of " + set);
   return -1;
+}
+
+std::vector<int> ConfigNode::get_choices(std::string_view key, std::initializer_list<std::string_view> names,
+                                         std::size_t count, std::string_view items) {
+  std::vector<int> out;
+  if (record_ == nullptr) return out;
+  const std::string k(key);
+  record_->consumed.insert(k);
+  const YAML::Node v = std::as_const(record_->node)[k];
+  const std::vector<std::string_view> set_names(names);
+  std::string set = "{";
+  set += join(set_names, ", ");
+  set += "}";
+  std::string allowed = "one of ";
+  allowed += set;
+  allowed += " or a list of ";  // appends: GCC 12 warns falsely (-Wrestrict) on "..." + std::string&&
+  allowed += std::to_string(count);
+  allowed += " of them (";
+  allowed += items;
+  allowed += ")";
+  auto index_of = [&set_names](const YAML::Node& n) {
+    if (!n.IsScalar()) return -1;
+    for (std::size_t i = 0; i < set_names.size(); ++i) {
+      if (n.Scalar() == set_names[i]) return static_cast<int>(i);
+    }
+    return -1;
+  };
+  if (!v) {
+    state_->add(record_->node.Mark(), key_path(key) + ": missing required key (" + allowed + ")");
+    return out;
+  }
+  if (v.IsScalar()) {
+    const int i = index_of(v);
+    if (i < 0) {
+      state_->add(v.Mark(), key_path(key) + " = " + describe(v) + ": must be " + allowed);
+      return out;
+    }
+    out.assign(count, i);
+    return out;
+  }
+  if (!v.IsSequence() || v.size() != count) {
+    std::string shown = describe(v);
+    if (v.IsSequence()) {  // show the list itself: "[gaussian, fnn5, fnn5]"
+      shown = "[";
+      for (std::size_t i = 0; i < v.size(); ++i) {
+        if (i > 0) shown += ", ";
+        shown += describe(v[i]);
+      }
+      shown += "]";
+    }
+    state_->add(v.Mark(), key_path(key) + " = " + shown + ": must be " + allowed);
+    return out;
+  }
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const YAML::Node e = v[i];
+    const int chosen = index_of(e);
+    if (chosen < 0) {
+      state_->add(e.Mark(), key_path(key) + "[" + std::to_string(i) + "] = " + describe(e) + ": must be one of " + set);
+    }
+    out.push_back(chosen);
+  }
+  if (std::find(out.begin(), out.end(), -1) != out.end()) out.clear();
+  return out;
 }
 
 std::vector<double> ConfigNode::get_doubles(std::string_view key, double min, double max, std::size_t min_count,

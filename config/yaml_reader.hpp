@@ -128,6 +128,15 @@ class ConfigNode {
     return read_choice(key, std::vector<std::string_view>(names));
   }
 
+  /// Required name from a closed set for each of `count` items: one name (every
+  /// item alike) or a list of exactly `count` names. Returns `count` indices
+  /// into `names`, or an empty vector after recording the problem. `items`
+  /// names the items in messages, e.g. "inputs e, ec":
+  ///   "fnn.membership = [gaussian]: must be one of {gaussian, fnn5} or a list of 2 of them (inputs e, ec)"
+  ///   "fnn.membership[1] = triangle: must be one of {gaussian, fnn5}"
+  std::vector<int> get_choices(std::string_view key, std::initializer_list<std::string_view> names,
+                               std::size_t count, std::string_view items);
+
   /// Required list of numbers, each in [min, max], with min_count..max_count entries.
   std::vector<double> get_doubles(std::string_view key, double min, double max, std::size_t min_count,
                                   std::size_t max_count);

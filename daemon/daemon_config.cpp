@@ -122,8 +122,11 @@ void read_learning(ConfigNode n, core::CombinedLearningConfig& c) {
 
 void read_fnn(ConfigNode n, core::FnnFeedControllerConfig& c) {
   c.tnorm = n.get_enum<core::TNorm>("tnorm", {{"min", core::TNorm::kMin}, {"product", core::TNorm::kProduct}});
-  c.membership = n.get_enum<core::MembershipKind>(  // fnn5: 9 components per term (kFnn5Components)
-      "membership", {{"gaussian", core::MembershipKind::kGaussian}, {"fnn5", core::MembershipKind::kFnn5}});
+  // One word for both inputs or [kind_e, kind_ec]; fnn5: 9 components per term (kFnn5Components).
+  const std::vector<int> kinds = n.get_choices("membership", {"gaussian", "fnn5"}, 2, "one per input: e, ec");
+  for (std::size_t i = 0; i < kinds.size(); ++i) {
+    c.membership.set(static_cast<int>(i), static_cast<core::MembershipKind>(kinds[i]));  // names in enum order
+  }
   c.error_range_n = n.get<double>("error_range_n", Range::open_closed(0.0, 1e6));
   c.error_rate_range_n_per_s = n.get<double>("error_rate_range_n_per_s", Range::open_closed(0.0, 1e9));
   c.output_gain_pct = n.get<double>("output_gain_pct", Range::open_closed(0.0, 100.0));

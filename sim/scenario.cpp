@@ -1,6 +1,8 @@
 #include "sim/scenario.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
 #include <fstream>
 #include <sstream>
 #include <vector>
@@ -72,6 +74,11 @@ class Loader final : public detail::ScenarioVisitor {
     const int chosen = top().get_choice(key, names);
     if (chosen >= 0) index = chosen;
   }
+  void choices(std::string_view key, std::span<int> indices, std::initializer_list<std::string_view> names,
+               std::string_view items) override {
+    const std::vector<int> chosen = top().get_choices(key, names, indices.size(), items);
+    if (chosen.size() == indices.size()) std::copy(chosen.begin(), chosen.end(), indices.begin());
+  }
   void material(std::string_view key, MaterialCoefficients& material) override {
     const std::string name = top().get<std::string>(key);
     if (name.empty()) return;
@@ -140,6 +147,19 @@ class Writer final : public detail::ScenarioVisitor {
   void text(std::string_view key, std::string& value) override { line(std::string(key) + ": " + quote(value)); }
   void choice(std::string_view key, int& index, std::initializer_list<std::string_view> names) override {
     line(std::string(key) + ": " + std::string(*(names.begin() + index)));
+  }
+  void choices(std::string_view key, std::span<int> indices, std::initializer_list<std::string_view> names,
+               std::string_view) override {
+    // One word when every item is alike (the form older files use), else a flow list.
+    const bool alike = std::adjacent_find(indices.begin(), indices.end(), std::not_equal_to<>()) == indices.end();
+    std::string text(key);
+    text.append(alike ? ": " : ": [");
+    for (std::size_t i = 0; i < (alike ? 1 : indices.size()); ++i) {
+      if (i > 0) text.append(", ");
+      text.append(*(names.begin() + indices[i]));
+    }
+    if (!alike) text.append("]");
+    line(text);
   }
   void material(std::string_view key, MaterialCoefficients& material) override {
     line(std::string(key) + ": " + quote(material.name));

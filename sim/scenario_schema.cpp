@@ -1,5 +1,7 @@
 #include "sim/scenario_schema.hpp"
 
+#include <array>
+
 namespace cncfnn::sim::detail {
 
 namespace {
@@ -19,6 +21,13 @@ void integer(ScenarioVisitor& v, std::string_view key, int& value, int min, int 
   std::int64_t x = value;
   v.integer(key, x, min, max);
   value = static_cast<int>(x);
+}
+
+// The FNN controller's inputs e, ec: one word for both or [kind_e, kind_ec].
+void memberships(ScenarioVisitor& v, std::string_view key, core::InputMemberships& m) {
+  std::array<int, 2> index{static_cast<int>(m[0]), static_cast<int>(m[1])};
+  v.choices(key, index, {"gaussian", "fnn5"}, "one per input: e, ec");
+  for (int i = 0; i < 2; ++i) m.set(i, static_cast<core::MembershipKind>(index[static_cast<std::size_t>(i)]));
 }
 
 void channel(ScenarioVisitor& v, std::string_view key, std::uint8_t& value) {
@@ -115,7 +124,7 @@ void visit_control(ScenarioVisitor& v, ControlSettings& c) {
 void visit_fnn(ScenarioVisitor& v, core::FnnFeedControllerConfig& f) {
   v.begin("fnn");
   choice(v, "tnorm", f.tnorm, {"min", "product"});
-  choice(v, "membership", f.membership, {"gaussian", "fnn5"});  // fnn5: 9 components (kFnn5Components)
+  memberships(v, "membership", f.membership);  // fnn5: 9 components (kFnn5Components)
   v.number("error_range_n", f.error_range_n, Range::open_closed(0.0, 1e6), 1.0);
   v.number("error_rate_range_n_per_s", f.error_rate_range_n_per_s, Range::open_closed(0.0, 1e9), 1.0);
   v.number("output_gain_pct", f.output_gain_pct, Range::open_closed(0.0, 100.0), 1.0);

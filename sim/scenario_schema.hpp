@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <initializer_list>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -24,6 +25,9 @@ class ScenarioVisitor {
   virtual void boolean(std::string_view key, bool& value) = 0;
   virtual void text(std::string_view key, std::string& value) = 0;
   virtual void choice(std::string_view key, int& index, std::initializer_list<std::string_view> names) = 0;
+  /// One name for every item or a list of one name per item (indices.size() items, `items` names them).
+  virtual void choices(std::string_view key, std::span<int> indices, std::initializer_list<std::string_view> names,
+                       std::string_view items) = 0;
   virtual void material(std::string_view key, MaterialCoefficients& material) = 0;
   virtual void segments(std::string_view key, CutGeometry& geometry) = 0;
 };

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 #include <gmock/gmock.h>
 
+#include <array>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -97,9 +99,81 @@ TEST_F(ModelStore, Fnn5ModelRoundTripIsExactIncludingTheSmallGaussianWeights) {
   const fs::path p = dir_ / "fnn5.model";
   save_model_atomic(p, m);
   const core::FnnModel back = load_model(p);
-  EXPECT_EQ(back.shape.membership, core::MembershipKind::kFnn5);
+  EXPECT_EQ(core::membership_list(back.shape), "fnn5,fnn5");
+  EXPECT_EQ(back.shape, m.shape);
   EXPECT_EQ(back.params.w23, m.params.w23);
   EXPECT_THAT(read(p), HasSubstr("\nw23 13 "));
+}
+
+// Mixed model (Gaussian e, FNN5 ec): the shape line carries one kind per
+// input and w23 has rows for ec's seven terms only.
+TEST_F(ModelStore, MixedModelRoundTripIsExactWithOneKindPerInput) {
+  core::FnnFeedControllerConfig c;
+  c.membership = core::InputMemberships::per_input({core::MembershipKind::kGaussian, core::MembershipKind::kFnn5});
+  core::FnnModel m = c.default_model();
+  ASSERT_EQ(m.params.w23.rows(), 7);
+  m.params.w23(6, 2) -= 0.25;
+  const fs::path p = dir_ / "mixed.model";
+  save_model_atomic(p, m);
+  const std::string text = read(p);
+  EXPECT_THAT(text, HasSubstr("cncfnn-model 2\nshape 2 7 1 min gaussian,fnn5\n"));
+  EXPECT_THAT(text, HasSubstr("\nw23 6 "));
+  EXPECT_THAT(text, ::testing::Not(HasSubstr("\nw23 7 ")));
+  const core::FnnModel back = load_model(p);
+  EXPECT_EQ(back.shape, m.shape);
+  EXPECT_EQ(core::membership_list(back.shape), "gaussian,fnn5");
+  EXPECT_EQ(back.params.w23, m.params.w23);
+  EXPECT_EQ(core::model_to_text(back), text);  // byte-identical re-save
+}
+
+// A version 1 file as the version 1 writer made it: one membership word for
+// every input, checksum over that text.
+std::string as_version_1(const core::FnnModel& m) {
+  std::string text = core::model_to_text(m);
+  text.replace(0, text.find('\n'), "cncfnn-model 1");
+  const std::string list = core::membership_list(m.shape);  // "fnn5,fnn5"
+  text.replace(text.find(list), list.size(), std::string(core::to_string(m.shape.membership[0])));
+  text.erase(text.rfind("crc32 "));
+  std::array<char, 16> hex{};
+  std::snprintf(hex.data(), hex.size(), "%08x", core::crc32(text));
+  return text + "crc32 " + hex.data() + "\n";
+}
+
+TEST_F(ModelStore, Version1FilesStillLoadWithTheirOneKindForEveryInput) {
+  for (const auto kind : {core::MembershipKind::kGaussian, core::MembershipKind::kFnn5}) {
+    core::FnnFeedControllerConfig c;
+    c.membership = kind;
+    core::FnnModel m = c.default_model();
+    if (kind == core::MembershipKind::kFnn5) m.params.w23(13, 4) += 0.125;
+    const std::string v1 = as_version_1(m);
+    ASSERT_THAT(v1, HasSubstr("cncfnn-model 1\nshape 2 7 1 min " + std::string(core::to_string(kind)) + "\nwa "));
+    const fs::path p = dir_ / "v1.model";
+    write(p, v1);
+    const core::FnnModel back = load_model(p);
+    EXPECT_EQ(back.shape, m.shape) << core::membership_list(back.shape);
+    EXPECT_EQ(back.params.w23, m.params.w23);  // v1's rows i T + j are v2's rows when every input is FNN5
+    EXPECT_EQ(back.params.we, m.params.we);
+    EXPECT_THAT(core::model_to_text(back), HasSubstr("cncfnn-model 2\n"));  // re-saved as version 2
+  }
+}
+
+TEST_F(ModelStore, BadMembershipInTheShapeLineNamesLineValueAndAllowedSet) {
+  const std::string good = core::model_to_text(core::FnnFeedControllerConfig{}.default_model());
+  auto shape_with = [&good](const std::string& list) {
+    std::string t = good;
+    t.replace(t.find("gaussian,gaussian"), 17, list);
+    return t;
+  };
+  expect_load_error(shape_with("gaussian,triangle"),
+                    ":2: unknown membership 'triangle' in 'gaussian,triangle' (allowed: gaussian, fnn5)");
+  expect_load_error(shape_with("gaussian"),
+                    ":2: membership 'gaussian' has 1 kinds for 2 inputs (one per input, comma separated, each of: "
+                    "gaussian, fnn5)");
+  expect_load_error(shape_with("fnn5,gaussian,fnn5"), ":2: membership 'fnn5,gaussian,fnn5' has 3 kinds for 2 inputs");
+  expect_load_error(shape_with("gaussian,"), ":2: unknown membership '' in 'gaussian,'");
+  std::string v1 = shape_with("gaussian,fnn5");
+  v1.replace(0, v1.find('\n'), "cncfnn-model 1");
+  expect_load_error(v1, ":2: unknown membership 'gaussian,fnn5' (allowed: gaussian, fnn5)");  // v1: one word
 }
 
 TEST_F(ModelStore, MissingFileNamesTheFile) {

@@ -117,6 +117,11 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"duplicate_key", "  priority: 80", "  priority: 80\n  priority: 81", "duplicate key"},
         BadCase{"bad_membership", "membership: gaussian", "membership: triangle",
                 "controller.fnn.membership = triangle: must be one of {gaussian, fnn5}"},
+        BadCase{"membership_list_too_long", "membership: gaussian", "membership: [gaussian, fnn5, fnn5]",
+                "controller.fnn.membership = [gaussian, fnn5, fnn5]: must be one of {gaussian, fnn5} or a list of 2 "
+                "of them (one per input: e, ec)"},
+        BadCase{"membership_list_bad_word", "membership: gaussian", "membership: [gaussian, triangle]",
+                "controller.fnn.membership[1] = triangle: must be one of {gaussian, fnn5}"},
         BadCase{"bad_pi_tuning", "tuning: fixed", "tuning: auto",
                 "controller.pi.tuning = auto: must be one of {fixed, margins}"},
         BadCase{"margins_without_model", "tuning: fixed", "tuning: margins",
@@ -134,11 +139,33 @@ INSTANTIATE_TEST_SUITE_P(
 TEST(DaemonConfig, Fnn5MembershipIsPassedToTheController) {
   const DaemonConfig c = load_daemon_config_from_string(
       replace_once(shipped_config(), "membership: gaussian", "membership: fnn5"), "cncfnnd.yaml");
-  EXPECT_EQ(c.controller.fnn.membership, core::MembershipKind::kFnn5);
+  EXPECT_EQ(c.controller.fnn.membership[0], core::MembershipKind::kFnn5);
+  EXPECT_EQ(c.controller.fnn.membership[1], core::MembershipKind::kFnn5);
   EXPECT_DOUBLE_EQ(c.controller.fnn.learning_config.eta_w23, 0.01);
   const core::FnnFeedController ctl(c.controller.fnn);
-  EXPECT_EQ(ctl.model().shape.membership, core::MembershipKind::kFnn5);
+  EXPECT_EQ(core::membership_list(ctl.model().shape), "fnn5,fnn5");
   EXPECT_EQ(ctl.model().params.w23.rows(), 14);
+}
+
+TEST(DaemonConfig, MembershipListGivesEachInputItsOwnKind) {
+  const DaemonConfig c = load_daemon_config_from_string(
+      replace_once(shipped_config(), "membership: gaussian", "membership: [gaussian, fnn5]"), "cncfnnd.yaml");
+  EXPECT_EQ(c.controller.fnn.membership[0], core::MembershipKind::kGaussian);
+  EXPECT_EQ(c.controller.fnn.membership[1], core::MembershipKind::kFnn5);
+  const core::FnnFeedController ctl(c.controller.fnn);
+  EXPECT_EQ(core::membership_list(ctl.model().shape), "gaussian,fnn5");
+  EXPECT_EQ(ctl.model().params.w23.rows(), 7);  // ec's terms only
+}
+
+TEST(DaemonConfig, BadMembershipListNamesFileLineKeyValueAndTheAllowedSet) {
+  const std::string yaml = replace_once(shipped_config(), "membership: gaussian", "membership: [fnn5]");
+  const std::size_t pos = yaml.find("membership: [fnn5]");
+  const int line = 1 + static_cast<int>(std::count(yaml.begin(), yaml.begin() + static_cast<long>(pos), '\n'));
+  const std::string e = load_error(yaml);
+  EXPECT_NE(e.find("cncfnnd.yaml:" + std::to_string(line) + ":"), std::string::npos) << e;
+  EXPECT_NE(e.find("controller.fnn.membership = [fnn5]: must be one of {gaussian, fnn5} or a list of 2 of them"),
+            std::string::npos)
+      << e;
 }
 
 // The daemon's persistence path for an FNN5 model: learn (w23 moves), save as

@@ -100,13 +100,52 @@ TEST(Scenario, OverlappingSegmentsAndCrossFieldProblemsAreReported) {
 
 TEST(Scenario, MembershipKeySelectsFnn5TermsAndABadValueNamesKeyValueSetAndLine) {
   const Scenario s = parse_scenario(with(default_yaml(), "membership", "fnn5"), "s.yaml");
-  EXPECT_EQ(s.fnn.membership, core::MembershipKind::kFnn5);
-  EXPECT_EQ(parse_scenario(default_yaml(), "s.yaml").fnn.membership, core::MembershipKind::kGaussian);
+  EXPECT_EQ(s.fnn.membership[0], core::MembershipKind::kFnn5);  // one word: both inputs
+  EXPECT_EQ(s.fnn.membership[1], core::MembershipKind::kFnn5);
+  const Scenario d = parse_scenario(default_yaml(), "s.yaml");
+  EXPECT_EQ(d.fnn.membership[0], core::MembershipKind::kGaussian);
+  EXPECT_EQ(d.fnn.membership[1], core::MembershipKind::kGaussian);
   const std::string yaml = with(default_yaml(), "membership", "triangle");
   const int line = line_of(yaml, "membership: triangle");
   const std::string e = error_of(yaml);
   EXPECT_NE(e.find("s.yaml:" + std::to_string(line) + ":"), std::string::npos) << e;
   EXPECT_NE(e.find("fnn.membership = triangle: must be one of {gaussian, fnn5}"), std::string::npos) << e;
+}
+
+TEST(Scenario, MembershipListGivesOneKindPerInputAndReadsBackFromTheWrittenFile) {
+  const std::string yaml = with(default_yaml(), "membership", "[gaussian, fnn5]");
+  const Scenario s = parse_scenario(yaml, "s.yaml");
+  EXPECT_EQ(s.fnn.membership[0], core::MembershipKind::kGaussian);  // e
+  EXPECT_EQ(s.fnn.membership[1], core::MembershipKind::kFnn5);      // ec
+  const std::string written = scenario_to_yaml(s);
+  EXPECT_NE(written.find("  membership: [gaussian, fnn5]\n"), std::string::npos) << written;
+  EXPECT_EQ(scenario_to_yaml(parse_scenario(written, "s.yaml")), written);
+  const Scenario r = parse_scenario(with(default_yaml(), "membership", "[fnn5, gaussian]"), "s.yaml");
+  EXPECT_EQ(r.fnn.membership[0], core::MembershipKind::kFnn5);
+  EXPECT_EQ(r.fnn.membership[1], core::MembershipKind::kGaussian);
+  // All alike in a list is the one-word form.
+  const Scenario both = parse_scenario(with(default_yaml(), "membership", "[fnn5, fnn5]"), "s.yaml");
+  EXPECT_NE(scenario_to_yaml(both).find("  membership: fnn5\n"), std::string::npos);
+}
+
+TEST(Scenario, MembershipListOfTheWrongLengthOrWithABadWordNamesKeyValueSetAndLine) {
+  struct Case {
+    const char* value;
+    const char* expected;
+  };
+  for (const Case& c : {Case{"[gaussian, fnn5, fnn5]",
+                             "fnn.membership = [gaussian, fnn5, fnn5]: must be one of {gaussian, fnn5} or a list "
+                             "of 2 of them (one per input: e, ec)"},
+                        Case{"[fnn5]", "fnn.membership = [fnn5]: must be one of {gaussian, fnn5} or a list of 2 of "
+                                       "them (one per input: e, ec)"},
+                        Case{"[gaussian, triangle]", "fnn.membership[1] = triangle: must be one of {gaussian, fnn5}"},
+                        Case{"{e: fnn5}", "fnn.membership = <mapping>: must be one of {gaussian, fnn5} or a list"}}) {
+    const std::string yaml = with(default_yaml(), "membership", c.value);
+    const int line = line_of(yaml, std::string("membership: ") + c.value);
+    const std::string e = error_of(yaml);
+    EXPECT_NE(e.find("s.yaml:" + std::to_string(line) + ":"), std::string::npos) << e;
+    EXPECT_NE(e.find(c.expected), std::string::npos) << e;
+  }
 }
 
 TEST(Scenario, PiGpmSectionIsReadAndOutOfRangeMarginsAreRejected) {

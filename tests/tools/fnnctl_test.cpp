@@ -63,7 +63,7 @@ TEST_F(Fnnctl, EvalWorksForAnFnn5Model) {
   const Result r = run("eval " + model_.string(), "120 -3000\n");
   ASSERT_EQ(r.status, 0) << r.out;
   const cncfnn::core::FnnModel m = cncfnn::config::load_model(model_);
-  ASSERT_EQ(m.shape.membership, cncfnn::core::MembershipKind::kFnn5);
+  ASSERT_EQ(cncfnn::core::membership_list(m.shape), "fnn5,fnn5");
   cncfnn::core::FnnNetwork net(m.shape, m.params);
   Eigen::Vector2d x(120.0, -3000.0);
   char line[64];
