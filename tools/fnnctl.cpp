@@ -1,5 +1,6 @@
 // fnnctl: create, evaluate and inspect cncfnn model files.
-//   fnnctl init --out FILE          write the default model (Table 1, 7 terms)
+//   fnnctl init --out FILE          write the default model (Table 1, 7 terms);
+//               [--membership K]    K: gaussian | fnn5 (both inputs) or K_e,K_ec (e.g. gaussian,fnn5)
 //   fnnctl eval FILE < "e ec" lines print the network output, 17 significant digits
 //   fnnctl rules FILE               the rule table in the layout of the paper's Table 3
 #include <CLI/CLI.hpp>
@@ -7,6 +8,7 @@
 #include <cstdio>
 #include <iostream>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -19,14 +21,40 @@ namespace {
 
 using namespace cncfnn;
 
+// "gaussian", "fnn5" (both inputs) or "K_e,K_ec"; empty string when valid, else the problem.
+std::string parse_memberships(const std::string& text, core::InputMemberships& out) {
+  std::vector<std::string> words;
+  std::stringstream in(text);
+  std::string word;
+  while (std::getline(in, word, ',')) words.push_back(word);
+  if (!text.empty() && text.back() == ',') words.emplace_back();
+  const std::string allowed = "gaussian, fnn5";
+  if (words.size() != 1 && words.size() != 2) {
+    return "'" + text + "' has " + std::to_string(words.size()) +
+           " kinds: give one for both inputs or two, e,ec (each of: " + allowed + ")";
+  }
+  for (std::size_t i = 0; i < words.size(); ++i) {
+    core::MembershipKind k{};
+    if (!core::membership_from_string(words[i], k)) {
+      return "'" + words[i] + "' is not a membership kind (allowed: " + allowed + ")";
+    }
+    if (words.size() == 1) {
+      out = k;
+    } else {
+      out.set(static_cast<int>(i), k);
+    }
+  }
+  return "";
+}
+
 int cmd_init(const std::string& out, double error_range_n, double rate_range, double output_gain,
-             const std::string& tnorm, const std::string& membership) {
+             const std::string& tnorm, const core::InputMemberships& membership) {
   core::FnnFeedControllerConfig c;
   c.error_range_n = error_range_n;
   c.error_rate_range_n_per_s = rate_range;
   c.output_gain_pct = output_gain;
   c.tnorm = tnorm == "product" ? core::TNorm::kProduct : core::TNorm::kMin;
-  c.membership = membership == "fnn5" ? core::MembershipKind::kFnn5 : core::MembershipKind::kGaussian;
+  c.membership = membership;
   config::save_model_atomic(out, c.default_model());
   return 0;
 }
@@ -78,6 +106,8 @@ int cmd_rules(const std::string& file) {
     return 2;
   }
   const int t = m.shape.terms;
+  std::printf("terms: e %s, ec %s\n", std::string(core::to_string(m.shape.membership_of(0))).c_str(),
+              std::string(core::to_string(m.shape.membership_of(1))).c_str());
   for (int k = 0; k < m.shape.outputs; ++k) {
     if (m.shape.outputs > 1) std::printf("output %d\n", k);
     std::printf("%-6s", "e\\ec");
@@ -117,15 +147,26 @@ int main(int argc, char** argv) {
   init->add_option("--output-gain-pct", output_gain, "override change per universe unit per step (%)")
       ->check(CLI::PositiveNumber);
   init->add_option("--tnorm", tnorm, "layer D t-norm")->check(CLI::IsMember({"min", "product"}));
-  init->add_option("--membership", membership, "layer C terms: Gaussian or Lee-Teng FNN5")
-      ->check(CLI::IsMember({"gaussian", "fnn5"}));
+  init->add_option("--membership", membership,
+                   "layer C terms, gaussian or fnn5 (Lee-Teng): one for both inputs or e,ec (gaussian,fnn5)")
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            core::InputMemberships unused;
+            return parse_memberships(text, unused);
+          },
+          "KIND[,KIND]"));
   auto* eval = app.add_subcommand("eval", "read 'e ec' lines on stdin, print the output per line");
   eval->add_option("FILE", file, "model file")->required();
   auto* rules = app.add_subcommand("rules", "print the rule table (rows e, columns ec), * = moved");
   rules->add_option("FILE", file, "model file")->required();
   CLI11_PARSE(app, argc, argv);
   try {
-    if (*init) return cmd_init(out, error_range, rate_range, output_gain, tnorm, membership);
+    if (*init) {
+      core::InputMemberships kinds;
+      const std::string problem = parse_memberships(membership, kinds);
+      if (!problem.empty()) throw std::invalid_argument("--membership: " + problem);
+      return cmd_init(out, error_range, rate_range, output_gain, tnorm, kinds);
+    }
     if (*eval) return cmd_eval(file);
     if (*rules) return cmd_rules(file);
   } catch (const std::exception& e) {

@@ -1,7 +1,8 @@
 // The pi_gpm baseline on a reference scenario: the step test through the
 // simulator's loop identifies a FOPDT plant, the exact margin solver meets the
 // (Am, phi_m) specification on it within 1 %, and the tuned PI holds the force
-// on Fig. 5 without diverging. Also: the fnn controller with FNN5 terms.
+// on Fig. 5 without diverging. Also: the fnn controller with FNN5 terms, on
+// both inputs and mixed.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -85,9 +86,25 @@ TEST(PiGpm, StepTestLongerThanTheCutIsReportedWithTheReason) {
   }
 }
 
-TEST(FnnMembership, FnnWithFnn5TermsHoldsTheForceOnFig5AndDoesNotDiverge) {
-  Scenario s = fig05();
-  s.fnn.membership = core::MembershipKind::kFnn5;
+// The fnn controller with FNN5 terms on both inputs, and mixed (Gaussian e,
+// FNN5 ec), chosen through the scenario file's fnn.membership key.
+struct MembershipCase {
+  const char* name;
+  const char* membership;  // the value of fnn.membership in the file
+  core::MembershipKind e;  // what it gives input e (ec: FNN5 in both cases)
+};
+
+class FnnMembership : public ::testing::TestWithParam<MembershipCase> {};
+
+TEST_P(FnnMembership, FnnHoldsTheForceOnFig5AndDoesNotDiverge) {
+  const MembershipCase& c = GetParam();
+  std::string yaml = scenario_to_yaml(fig05());
+  const std::string key = "\n  membership: gaussian\n";
+  ASSERT_NE(yaml.find(key), std::string::npos);
+  yaml.replace(yaml.find(key), key.size(), std::string("\n  membership: ") + c.membership + "\n");
+  const Scenario s = parse_scenario(yaml, "fig05-membership.yaml");
+  ASSERT_EQ(s.fnn.membership[0], c.e);
+  ASSERT_EQ(s.fnn.membership[1], core::MembershipKind::kFnn5);
   auto fnn = make_controller(s, ControllerKind::kFnn);
   ClosedLoopRunner runner(s, *fnn);
   const RunSummary r = runner.run();
@@ -97,9 +114,15 @@ TEST(FnnMembership, FnnWithFnn5TermsHoldsTheForceOnFig5AndDoesNotDiverge) {
   EXPECT_GE(r.settled_max_abs_error_pct, 0.0);  // it did settle somewhere
   EXPECT_LE(r.settled_max_abs_error_pct, 10.0);
   EXPECT_LT(r.steady_state_abs_error_pct, 2.0);
-  std::printf("fnn (fnn5 terms) on fig05: peak %.1f N, settled max |error| %.2f %%, steady |error| %.2f %%\n",
-              r.peak_force_n, r.settled_max_abs_error_pct, r.steady_state_abs_error_pct);
+  std::printf("fnn (membership %s) on fig05: peak %.1f N, settled max |error| %.2f %%, steady |error| %.2f %%\n",
+              c.membership, r.peak_force_n, r.settled_max_abs_error_pct, r.steady_state_abs_error_pct);
 }
+
+INSTANTIATE_TEST_SUITE_P(Fig5, FnnMembership,
+                         ::testing::Values(MembershipCase{"Fnn5Terms", "fnn5", core::MembershipKind::kFnn5},
+                                           MembershipCase{"GaussianEFnn5Ec", "[gaussian, fnn5]",
+                                                          core::MembershipKind::kGaussian}),
+                         [](const auto& info) { return std::string(info.param.name); });
 
 }  // namespace
 }  // namespace cncfnn::sim

@@ -72,6 +72,41 @@ TEST_F(Fnnctl, EvalWorksForAnFnn5Model) {
   EXPECT_EQ(run("rules " + model_.string()).status, 0);
 }
 
+// Mixed model: Gaussian e, FNN5 ec. init writes it, eval evaluates it as the
+// network does, rules names each input's kind above the table.
+TEST_F(Fnnctl, InitEvalAndRulesHandleAMixedModel) {
+  ASSERT_EQ(run("init --membership gaussian,fnn5 --out " + model_.string()).status, 0);
+  const cncfnn::core::FnnModel m = cncfnn::config::load_model(model_);
+  ASSERT_EQ(cncfnn::core::membership_list(m.shape), "gaussian,fnn5");
+  ASSERT_EQ(m.params.w23.rows(), 7);
+  const Result r = run("eval " + model_.string(), "120 -3000\n-40 9000\n");
+  ASSERT_EQ(r.status, 0) << r.out;
+  cncfnn::core::FnnNetwork net(m.shape, m.params);
+  std::string expected;
+  for (const Eigen::Vector2d& x : {Eigen::Vector2d(120.0, -3000.0), Eigen::Vector2d(-40.0, 9000.0)}) {
+    char line[64];
+    std::snprintf(line, sizeof line, "%.17g\n", net.forward(x)(0));
+    expected += line;
+  }
+  EXPECT_EQ(r.out, expected);
+  const Result rules = run("rules " + model_.string());
+  ASSERT_EQ(rules.status, 0) << rules.out;
+  EXPECT_THAT(rules.out, HasSubstr("terms: e gaussian, ec fnn5\n"));
+  EXPECT_THAT(rules.out, HasSubstr("ZO    PM    PS    PS    ZO    NS    NS    NM"));
+  ASSERT_EQ(run("init --membership fnn5,gaussian --out " + model_.string()).status, 0);
+  EXPECT_THAT(run("rules " + model_.string()).out, HasSubstr("terms: e fnn5, ec gaussian\n"));
+}
+
+TEST_F(Fnnctl, InitRejectsABadMembershipNamingTheValueAndTheAllowedKinds) {
+  Result r = run("init --membership gaussian,triangle --out " + model_.string());
+  EXPECT_NE(r.status, 0);
+  EXPECT_THAT(r.out, HasSubstr("'triangle' is not a membership kind (allowed: gaussian, fnn5)"));
+  r = run("init --membership gaussian,fnn5,fnn5 --out " + model_.string());
+  EXPECT_NE(r.status, 0);
+  EXPECT_THAT(r.out, HasSubstr("'gaussian,fnn5,fnn5' has 3 kinds: give one for both inputs or two, e,ec"));
+  EXPECT_FALSE(fs::exists(model_));
+}
+
 TEST_F(Fnnctl, EvalRejectsABadLineNamingIt) {
   ASSERT_EQ(run("init --out " + model_.string()).status, 0);
   Result r = run("eval " + model_.string(), "1 2\n1 x\n");
