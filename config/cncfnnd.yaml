@@ -53,7 +53,7 @@ controller:
   checkpoint_period_s: 1.0   # healthy learning this long -> "last good model"
   fnn:
     tnorm: min               # min | product
-    membership: gaussian     # gaussian | fnn5 (Lee-Teng terms, 9 small Gaussians each)
+    membership: gaussian     # gaussian | fnn5 (Lee-Teng terms, 9 small Gaussians each), or per input: [gaussian, fnn5] (e, ec)
     error_range_n: 200
     error_rate_range_n_per_s: 3000
     output_gain_pct: 3
