@@ -4,6 +4,8 @@
 
 #include <cstdio>
 #include <fstream>
+#include <string>
+#include <vector>
 
 namespace cncfnn::config {
 namespace {
@@ -259,6 +261,26 @@ TEST(YamlReader, GetChoiceGivesTheIndexOrMinusOneWithAProblem) {
     EXPECT_EQ(r.get_choice("b", {"up", "down"}), -1);
   });
   EXPECT_EQ(e, "1 problem in t.yaml:\n  t.yaml:2:4: b = sideways: must be one of {up, down}");
+}
+
+TEST(YamlReader, GetChoicesTakesOneNameForAllOrAListOfExactlyCountNames) {
+  const std::string ok = load_error("a: down\nb: [up, down, up]\n", [](ConfigNode& r) {
+    EXPECT_EQ(r.get_choices("a", {"up", "down"}, 3, "x, y, z"), (std::vector<int>{1, 1, 1}));
+    EXPECT_EQ(r.get_choices("b", {"up", "down"}, 3, "x, y, z"), (std::vector<int>{0, 1, 0}));
+  });
+  EXPECT_EQ(ok, "");
+  const std::string e = load_error("a: [up]\nb: [up, left, down]\nc: {x: up}\n", [](ConfigNode& r) {
+    EXPECT_TRUE(r.get_choices("a", {"up", "down"}, 3, "x, y, z").empty());
+    EXPECT_TRUE(r.get_choices("b", {"up", "down"}, 3, "x, y, z").empty());
+    EXPECT_TRUE(r.get_choices("c", {"up", "down"}, 3, "x, y, z").empty());
+    EXPECT_TRUE(r.get_choices("d", {"up", "down"}, 3, "x, y, z").empty());
+  });
+  EXPECT_EQ(e,
+            "4 problems in t.yaml:\n"
+            "  t.yaml:1:1: d: missing required key (one of {up, down} or a list of 3 of them (x, y, z))\n"
+            "  t.yaml:1:4: a = [up]: must be one of {up, down} or a list of 3 of them (x, y, z)\n"
+            "  t.yaml:2:9: b[1] = left: must be one of {up, down}\n"
+            "  t.yaml:3:4: c = <mapping>: must be one of {up, down} or a list of 3 of them (x, y, z)");
 }
 
 }  // namespace
