@@ -89,7 +89,7 @@ supervisor:                  # Heidenhain AFC vocabulary in the comments
   entry_override_pct: 80     # FENT
   entry_time_s: 0.1
   slew_up_pct_per_s: 200
-  slew_down_pct_per_s: 1000
+  slew_down_pct_per_s: 10000    # 10 % per ms: a cut reaches the CNC within one PMC scan
   cut_on_force_n: 150
   cut_off_force_n: 75
   cut_debounce_s: 0.004

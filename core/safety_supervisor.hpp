@@ -90,7 +90,7 @@ struct SafetySupervisorConfig {
   double entry_override_pct = 80.0;   ///< FENT: first part of each cut
   double entry_time_s = 0.1;
   double slew_up_pct_per_s = 200.0;   ///< override rise limit
-  double slew_down_pct_per_s = 1000.0;
+  double slew_down_pct_per_s = 10000.0;  ///< fall limit: fast, a lower feed is the safe side (the drive has its own decel limit)
   // Cut detection on the conditioned force, with hysteresis and debounce.
   double cut_on_force_n = 150.0;
   double cut_off_force_n = 75.0;

@@ -19,7 +19,7 @@
 #include "daemon/rt_loop.hpp"
 #include "daemon/spsc_channel.hpp"
 #include "daemon/telemetry_record.hpp"
-#include "daemon/tooth_peak_tracker.hpp"
+#include "core/tooth_peak_tracker.hpp"
 #include "hal/cnc_interface.hpp"
 #include "hal/force_source.hpp"
 
@@ -68,7 +68,7 @@ class DaemonCycle final : public RtCycle {
   DaemonConfig config_;
   CycleWiring wiring_;
   core::ForceConditioner conditioner_;
-  ToothPeakTracker tooth_peaks_;  // one peak per tooth period, for breakage detection
+  core::ToothPeakTracker tooth_peaks_;  // one peak per tooth period, for breakage detection
   bool tooth_done_ = false;       // a tooth period completed in this block
   core::SafetySupervisor supervisor_;
   CycleCounters counters_;

@@ -59,9 +59,13 @@ control:
   lowpass_cutoff_hz: 10
   min_override_pct: 10
   max_override_pct: 250
-  max_override_step_pct: 20
+  slew_up_pct_per_s: 200
+  slew_down_pct_per_s: 10000
   air_override_pct: 100
+  entry_override_pct: 80
+  entry_time_ms: 100
   cut_detect_force_n: 150
+  overload_force_n: 1500
   settle_band_pct: 5
   trace_period_ms: 8
 pi:

@@ -15,7 +15,7 @@ csv=$1
 prefix=${2:-${csv%.csv}}
 [[ -r $csv ]] || { echo "$0: cannot read $csv" >&2; exit 2; }
 header=$(head -n 1 "$csv")
-expected="t_s,x_mm,axial_depth_mm,radial_depth_mm,fx_n,fy_n,fz_n,controlled_force_n,reference_n,override_command_pct,override_applied_pct,feed_mm_per_min,phase,cost,fault_flags,cutting"
+expected="t_s,x_mm,axial_depth_mm,radial_depth_mm,fx_n,fy_n,fz_n,controlled_force_n,reference_n,override_command_pct,override_applied_pct,feed_mm_per_min,phase,cost,fault_flags,cutting,supervisor_mode"
 [[ $header == "$expected" ]] || { echo "$0: $csv is not a cncfnn-sim trace (header differs)" >&2; exit 2; }
 command -v gnuplot > /dev/null || { echo "$0: gnuplot not found (scripts/install-deps.sh installs it)" >&2; exit 1; }
 

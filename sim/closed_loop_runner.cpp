@@ -3,12 +3,16 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <bit>
 #include <cmath>
+#include <limits>
 
 #include "core/constant_feed_controller.hpp"
 #include "core/fnn_feed_controller.hpp"
 #include "core/force_conditioner.hpp"
 #include "core/pi_feed_controller.hpp"
+#include "core/safety_supervisor.hpp"
+#include "core/tooth_peak_tracker.hpp"
 #include "sim/ad_decoder.hpp"
 #include "sim/machine_model.hpp"
 #include "sim/run_metrics.hpp"
@@ -38,32 +42,35 @@ std::unique_ptr<core::FeedController> make_controller(const Scenario& scenario, 
   return nullptr;
 }
 
-ClosedLoopRunner::ClosedLoopRunner(const Scenario& scenario, core::FeedController& controller)
-    : scenario_(scenario), controller_(controller) {}
+Supervision supervision_for(ControllerKind kind) noexcept {
+  return kind == ControllerKind::kConstant ? Supervision::kNone : Supervision::kDaemon;
+}
+
+ClosedLoopRunner::ClosedLoopRunner(const Scenario& scenario, core::FeedController& controller,
+                                   Supervision supervision)
+    : scenario_(scenario), controller_(controller), supervision_(supervision) {}
 
 namespace {
 
-// The safety supervisor's share of the loop in the simulator: clamp, slew
-// limit, 1 % quantisation; non-finite requests hold the last command.
-struct Supervisor {
-  double min_pct;
-  double max_pct;
-  double max_step_pct;
-  double last_pct;
-  std::uint32_t flags = 0;
+std::uint32_t sensor_causes_from_ad(std::uint32_t ad_flags) noexcept {
+  std::uint32_t c = core::kSensorCauseNone;
+  if ((ad_flags & kAdDecodeFlagRail) != 0) c |= core::kSensorCauseRail;
+  if ((ad_flags & kAdDecodeFlagWrongChannel) != 0) c |= core::kSensorCauseWrongChannel;
+  return c;
+}
 
-  int apply(double request_pct) {
-    flags = 0;
-    double u = std::isfinite(request_pct) ? request_pct : last_pct;
-    const double clamped = std::clamp(u, min_pct, max_pct);
-    if (clamped != u) flags |= kRunFlagClamped;
-    u = clamped;
-    const double limited = std::clamp(u, last_pct - max_step_pct, last_pct + max_step_pct);
-    if (limited != u) flags |= kRunFlagSlewLimited;
-    last_pct = limited;
-    return static_cast<int>(std::lround(limited));
-  }
-};
+bool in_cut(core::SupervisorMode m) noexcept {
+  return m == core::SupervisorMode::kEntry || m == core::SupervisorMode::kControl ||
+         m == core::SupervisorMode::kOverload;
+}
+
+std::uint32_t run_flags(const core::SupervisorCommand& cmd) noexcept {
+  std::uint32_t f = 0;
+  if ((cmd.flags & core::kSupFlagSlewLimited) != 0) f |= kRunFlagSlewLimited;
+  if ((cmd.flags & (core::kSupFlagClampedMin | core::kSupFlagClampedMax)) != 0) f |= kRunFlagClamped;
+  if ((cmd.flags & core::kSupervisorEventMask) != 0) f |= kRunFlagSupervisorEvent;
+  return f;
+}
 
 }  // namespace
 
@@ -81,12 +88,12 @@ RunSummary ClosedLoopRunner::run(const TraceSink& trace, const Progress& progres
       {c.conditioning, tooth_period_s, c.lowpass_cutoff_hz,
        static_cast<int>(std::ceil(tooth_period_s * s.machine.adc.scan_rate_hz)) + 8});
   RunMetrics metrics(s);
-  Supervisor supervisor{c.min_override_pct, c.max_override_pct, c.max_override_step_pct,
-                        static_cast<double>(s.machine.cnc.initial_override_pct)};
-  supervisor.min_pct = std::min(c.min_override_pct, c.air_override_pct);
-  supervisor.max_pct = std::max(c.max_override_pct, c.air_override_pct);
+  // The daemon's supervisor, stepped every loop period as in daemon/daemon_cycle.cpp.
+  core::SafetySupervisor supervisor(supervisor_config(c));
+  core::ToothPeakTracker tooth_peaks(tooth_period_s);
 
   const auto loop_ns = static_cast<std::int64_t>(std::llround(c.loop_period_s * 1e9));
+  const double loop_dt_s = static_cast<double>(loop_ns) * 1e-9;
   const auto loops_per_step = std::max<std::int64_t>(1, std::llround(c.controller_period_s / c.loop_period_s));
   const auto loops_per_trace = std::max<std::int64_t>(1, std::llround(c.trace_period_s / c.loop_period_s));
   const double step_dt_s = static_cast<double>(loops_per_step * loop_ns) * 1e-9;
@@ -99,52 +106,86 @@ RunSummary ClosedLoopRunner::run(const TraceSink& trace, const Progress& progres
   summary.controller = std::string(controller_.name());
   summary.seed = s.seed;
 
-  bool cutting = false;
-  int command_pct = s.machine.cnc.initial_override_pct;
   core::FeedControlOutput out;
+  core::SupervisorCommand cmd;
+  cmd.override_pct = s.machine.cnc.initial_override_pct;
   std::uint32_t period_flags = 0;
-  std::uint32_t step_flags = 0;
   DecodedForce last{};
+  double prev_raw_n = std::numeric_limits<double>::quiet_NaN();
   double last_progress = -1.0;
+  std::int64_t steps_due = 0;  // loops until the next controller step
+  const bool supervised = supervision_ == Supervision::kDaemon;
 
   std::int64_t loop = 0;
   for (; loop < max_loops && machine.cnc().cycle_running(); ++loop) {
     machine.advance(loop_ns);
     std::uint32_t ad_flags = 0;
     const std::size_t n = decode_ad_block(machine.ad_words(), dec, block, ad_flags);
+    core::SupervisorInput in;
+    in.raw_force_n = prev_raw_n;
+    double raw_min = prev_raw_n, raw_max = prev_raw_n;  // one-sample blocks must not read as flat
+    bool tooth_done = false;
     for (std::size_t i = 0; i < n; ++i) {
       conditioner.add(block[i].fx_n, block[i].fy_n, scan_dt_s);
-      summary.peak_raw_resultant_n = std::max(summary.peak_raw_resultant_n, std::hypot(block[i].fx_n, block[i].fy_n));
+      tooth_done = tooth_peaks.add(block[i].fx_n, block[i].fy_n, scan_dt_s) || tooth_done;
+      const double r = std::hypot(block[i].fx_n, block[i].fy_n);
+      summary.peak_raw_resultant_n = std::max(summary.peak_raw_resultant_n, r);
+      in.raw_force_n = r;
+      raw_min = std::isfinite(raw_min) ? std::min(raw_min, r) : r;
+      raw_max = std::isfinite(raw_max) ? std::max(raw_max, r) : r;
     }
     if (n > 0) last = block[n - 1];
+    prev_raw_n = in.raw_force_n;
     if (ad_flags != 0) ++summary.fault_periods;
     period_flags |= ad_flags | (machine.truth().over_range ? kRunFlagOverRange : 0u);
 
-    if ((loop + 1) % loops_per_step == 0) {
-      const double force = conditioner.force_n();
-      const double applied = machine.cnc().applied_override_pct();
-      // Cut detection with hysteresis: in at the threshold, out at half of it.
-      const bool was_cutting = cutting;
-      cutting = cutting ? force > 0.5 * c.cut_detect_force_n : force > c.cut_detect_force_n;
-      double request = c.air_override_pct;
-      if (cutting) {
-        if (!was_cutting) controller_.reset(applied);
-        core::FeedControlInput in;
-        in.force_n = force;
-        in.reference_n = c.reference_force_n;
-        in.applied_override_pct = applied;
-        in.dt_s = step_dt_s;
-        in.learning_allowed = true;
-        out = controller_.step(in);
-        request = out.override_pct;
-      } else {
-        out = core::FeedControlOutput{};
-        out.override_pct = request;
+    in.dt_s = loop_dt_s;
+    in.force_n = conditioner.force_n();
+    in.raw_spread_n = raw_max - raw_min;
+    in.fresh = n > 0;
+    in.sensor_causes = sensor_causes_from_ad(ad_flags);
+    in.tooth_peak_valid = tooth_done;
+    in.tooth_peak_n = tooth_peaks.peak_n();
+    in.cycle_running = machine.cnc().cycle_running();
+    in.applied_override_pct = machine.cnc().applied_override_pct();
+    const core::SupervisorAssessment a = supervisor.assess(in);
+    if (a.reset_controller && supervised) {
+      controller_.reset(a.reset_override_pct);
+      steps_due = 0;  // step at once
+    }
+    bool stepped = false;
+    if (a.run_controller || !supervised) {
+      if (--steps_due <= 0) {
+        core::FeedControlInput ci;
+        ci.force_n = in.force_n;
+        ci.reference_n = c.reference_force_n;
+        ci.applied_override_pct = in.applied_override_pct;
+        ci.dt_s = step_dt_s;
+        ci.learning_allowed = a.learning_allowed && supervised;
+        out = controller_.step(ci);
+        steps_due = loops_per_step;
+        stepped = true;
       }
-      command_pct = supervisor.apply(request);
-      machine.cnc().write_g012(FanucCnc::g012_from_percent(command_pct));
-      step_flags = supervisor.flags | (out.flags != 0 ? kRunFlagControllerFlags : 0u);
-      metrics.add(machine.truth().t_s, machine.truth().x_mm, force, cutting, out.phase);
+    } else {
+      out = core::FeedControlOutput{};
+      steps_due = 0;
+    }
+    core::FeedControlOutput to_supervisor = out;
+    if (!stepped) to_supervisor.flags = core::kControllerFlagNone;  // flags count once per step
+    cmd = supervisor.command(to_supervisor);
+    if (!supervised) {  // the supervisor only watches (mode, events); the request goes to the CNC as is
+      cmd.override_pct = static_cast<std::int32_t>(std::lround(std::clamp(out.override_pct, 0.0, 254.0)));
+      cmd.feed_hold = false;
+    }
+    summary.supervisor_events += static_cast<std::uint64_t>(std::popcount(cmd.new_events));
+    summary.feed_hold = summary.feed_hold || cmd.feed_hold;
+    machine.cnc().write_g012(FanucCnc::g012_from_percent(cmd.override_pct));
+    machine.cnc().request_feed_hold(cmd.feed_hold);
+    period_flags |= run_flags(cmd) | (stepped && out.flags != 0 ? kRunFlagControllerFlags : 0u);
+
+    // The summary samples the loop on the controller period's fixed grid.
+    if ((loop + 1) % loops_per_step == 0) {
+      metrics.add(machine.truth().t_s, machine.truth().x_mm, in.force_n, in_cut(cmd.mode), out.phase);
     }
 
     if (trace && (loop + 1) % loops_per_trace == 0) {
@@ -159,13 +200,14 @@ RunSummary ClosedLoopRunner::run(const TraceSink& trace, const Progress& progres
       row.fz_n = last.fz_n;
       row.controlled_force_n = conditioner.force_n();
       row.reference_n = c.reference_force_n;
-      row.override_command_pct = command_pct;
+      row.override_command_pct = cmd.override_pct;
       row.override_applied_pct = machine.cnc().applied_override_pct();
       row.feed_mm_per_min = machine.cnc().actual_feed_mm_per_min();
       row.phase = out.phase;
       row.cost = out.cost;
-      row.fault_flags = period_flags | step_flags;
-      row.cutting = cutting;
+      row.fault_flags = period_flags;
+      row.cutting = in_cut(cmd.mode);
+      row.supervisor_mode = cmd.mode;
       trace(row);
       period_flags = 0;
     }

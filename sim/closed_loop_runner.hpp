@@ -12,6 +12,8 @@
 #include <functional>
 #include <memory>
 
+#include <cstdint>
+
 #include "core/feed_controller.hpp"
 #include "sim/run_result.hpp"
 #include "sim/scenario.hpp"
@@ -23,6 +25,14 @@ namespace cncfnn::sim {
 /// throws std::runtime_error if they fail.
 [[nodiscard]] std::unique_ptr<core::FeedController> make_controller(const Scenario& scenario, ControllerKind kind);
 
+/// Whose command reaches the CNC.
+enum class Supervision : std::uint8_t {
+  kDaemon = 0,  ///< the daemon's core::SafetySupervisor: FIDL, FENT, clamp, slew, OVLD, faults
+  kNone = 1,    ///< the controller's request as is (the `constant` baseline: a CNC without adaptive control)
+};
+/// kNone for ControllerKind::kConstant, kDaemon for the others.
+[[nodiscard]] Supervision supervision_for(ControllerKind kind) noexcept;
+
 class ClosedLoopRunner {
  public:
   using TraceSink = std::function<void(const TraceRow&)>;
@@ -30,7 +40,8 @@ class ClosedLoopRunner {
 
   /// `controller` must outlive the runner; it is not reset between runs
   /// except by the cut-entry logic (so a learned model carries over: warm start).
-  ClosedLoopRunner(const Scenario& scenario, core::FeedController& controller);
+  ClosedLoopRunner(const Scenario& scenario, core::FeedController& controller,
+                   Supervision supervision = Supervision::kDaemon);
 
   /// Runs the scenario to path completion or its time limit.
   RunSummary run(const TraceSink& trace = {}, const Progress& progress = {});
@@ -38,6 +49,7 @@ class ClosedLoopRunner {
  private:
   Scenario scenario_;
   core::FeedController& controller_;
+  Supervision supervision_;
 };
 
 }  // namespace cncfnn::sim

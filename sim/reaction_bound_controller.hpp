@@ -14,7 +14,9 @@
 // loop's own limits still apply to it: the supervisor's slew limit, the PMC
 // scan, the feed drive's dead time, lag and acceleration limit, and the
 // conditioning delay. So the peak it lets through is the floor the physics
-// and the CNC set (docs/reproduction.md).
+// and the CNC set, up to the state at the step (feed, tooth phase): on the
+// reference scenarios controllers came up to 1.6 points under it
+// (docs/reproduction.md).
 
 #include "core/feed_controller.hpp"
 #include "core/pi_feed_controller.hpp"

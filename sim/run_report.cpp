@@ -58,6 +58,9 @@ std::vector<Metric> metrics() {
       {"learning time SN [ms]",
        [](const RunSummary& r) { return or_na(r.learning_time_sn_s < 0 ? -1.0 : r.learning_time_sn_s * 1e3, "%.0f"); }},
       {"A/D fault periods", [](const RunSummary& r) { return std::to_string(r.fault_periods); }},
+      {"supervisor events", [](const RunSummary& r) {
+         return std::to_string(r.supervisor_events) + (r.feed_hold ? " (feed hold)" : "");
+       }},
   };
 }
 
@@ -65,15 +68,16 @@ std::vector<Metric> metrics() {
 
 std::string trace_csv_header() {
   return "t_s,x_mm,axial_depth_mm,radial_depth_mm,fx_n,fy_n,fz_n,controlled_force_n,reference_n,"
-         "override_command_pct,override_applied_pct,feed_mm_per_min,phase,cost,fault_flags,cutting";
+         "override_command_pct,override_applied_pct,feed_mm_per_min,phase,cost,fault_flags,cutting,supervisor_mode";
 }
 
 std::string trace_csv_row(const TraceRow& r) {
   char buf[512];
-  std::snprintf(buf, sizeof buf, "%.4f,%.4f,%.4f,%.3f,%.2f,%.2f,%.2f,%.2f,%.1f,%.0f,%.0f,%.2f,%s,%.6g,%u,%d", r.t_s,
+  std::snprintf(buf, sizeof buf, "%.4f,%.4f,%.4f,%.3f,%.2f,%.2f,%.2f,%.2f,%.1f,%.0f,%.0f,%.2f,%s,%.6g,%u,%d,%s", r.t_s,
                 r.x_mm, r.axial_depth_mm, r.radial_depth_mm, r.fx_n, r.fy_n, r.fz_n, r.controlled_force_n,
                 r.reference_n, r.override_command_pct, r.override_applied_pct, r.feed_mm_per_min,
-                std::string(core::to_string(r.phase)).c_str(), r.cost, r.fault_flags, r.cutting ? 1 : 0);
+                std::string(core::to_string(r.phase)).c_str(), r.cost, r.fault_flags, r.cutting ? 1 : 0,
+                core::to_string(r.supervisor_mode));
   return buf;
 }
 
@@ -102,6 +106,8 @@ std::string summary_to_json(const RunSummary& r) {
   field("learning_time_ebp_s", json_number(r.learning_time_ebp_s));
   field("learning_time_sn_s", json_number(r.learning_time_sn_s));
   field("fault_periods", std::to_string(r.fault_periods));
+  field("supervisor_events", std::to_string(r.supervisor_events));
+  field("feed_hold", r.feed_hold ? "true" : "false");
   j += "  \"depth_changes\": [";
   for (std::size_t i = 0; i < r.events.size(); ++i) {
     const DepthEvent& e = r.events[i];

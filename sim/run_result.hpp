@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/feed_controller.hpp"
+#include "core/safety_supervisor.hpp"
 
 namespace cncfnn::sim {
 
@@ -28,7 +29,8 @@ struct TraceRow {
   core::LearningPhase phase = core::LearningPhase::kFrozen;
   double cost = 0.0;                  ///< E of the learning signal
   std::uint32_t fault_flags = 0;      ///< AdDecodeFlag bits | kRunFlag* bits
-  bool cutting = false;
+  bool cutting = false;               ///< supervisor in entry, control or overload
+  core::SupervisorMode supervisor_mode = core::SupervisorMode::kIdle;
 };
 static_assert(std::is_trivially_copyable_v<TraceRow>);
 
@@ -38,6 +40,7 @@ enum RunFlag : std::uint32_t {
   kRunFlagControllerFlags = 1u << 17,   ///< the controller raised any ControllerFlag
   kRunFlagSlewLimited = 1u << 18,       ///< the supervisor's slew limit acted
   kRunFlagClamped = 1u << 19,           ///< the supervisor's min/max clamp acted
+  kRunFlagSupervisorEvent = 1u << 20,   ///< a supervisor event (overload, breakage, sensor fault) active
 };
 
 /// A change of axial depth along the path, and how the loop handled it.
@@ -73,6 +76,8 @@ struct RunSummary {
   double learning_time_ebp_s = -1.0;  ///< first cut entry -> EBP reaches eps_ebp; -1: n/a
   double learning_time_sn_s = -1.0;   ///< first cut entry -> SN reaches eps_sn; -1: n/a
   std::uint64_t fault_periods = 0;    ///< loop periods with any A/D fault flag
+  std::uint64_t supervisor_events = 0;  ///< rising edges of supervisor events (core/safety_supervisor.hpp)
+  bool feed_hold = false;             ///< the supervisor held the feed at some point
   std::vector<DepthEvent> events;
 };
 

@@ -48,6 +48,22 @@ Scenario default_scenario() {
   return s;
 }
 
+core::SafetySupervisorConfig supervisor_config(const ControlSettings& c) {
+  core::SafetySupervisorConfig sup;
+  sup.override_min_pct = c.min_override_pct;
+  sup.override_max_pct = c.max_override_pct;
+  sup.idle_override_pct = c.air_override_pct;
+  sup.entry_override_pct = c.entry_override_pct;
+  sup.entry_time_s = c.entry_time_s;
+  sup.slew_up_pct_per_s = c.slew_up_pct_per_s;
+  sup.slew_down_pct_per_s = c.slew_down_pct_per_s;
+  sup.cut_on_force_n = c.cut_detect_force_n;
+  sup.cut_off_force_n = 0.5 * c.cut_detect_force_n;
+  sup.overload_force_n = c.overload_force_n;
+  sup.overload_release_force_n = 0.8 * c.overload_force_n;
+  return sup;
+}
+
 namespace {
 
 using config::ConfigNode;
@@ -186,6 +202,10 @@ void cross_checks(ConfigNode root, const Scenario& s) {
   ConfigNode control = root.child("control");
   if (s.control.max_override_pct < s.control.min_override_pct) {
     control.fail("max_override_pct", "must be >= min_override_pct (" + config::format_number(s.control.min_override_pct) + ")");
+  }
+  if (!(s.control.overload_force_n > s.control.cut_detect_force_n)) {
+    control.fail("overload_force_n",
+                 "must be > cut_detect_force_n (" + config::format_number(s.control.cut_detect_force_n) + ")");
   }
   if (s.control.controller_period_s < s.control.loop_period_s) {
     control.fail("controller_period_ms",

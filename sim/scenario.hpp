@@ -16,6 +16,7 @@
 #include "core/force_conditioner.hpp"
 #include "core/pi_feed_controller.hpp"
 #include "core/pi_margin_tuning.hpp"
+#include "core/safety_supervisor.hpp"
 #include "sim/machine_model.hpp"
 
 namespace cncfnn::sim {
@@ -30,7 +31,8 @@ enum class ControllerKind : std::uint8_t {
 
 [[nodiscard]] std::string_view to_string(ControllerKind kind) noexcept;
 
-/// The loop around the plant (what the daemon does each period, simplified).
+/// The loop around the plant: what the daemon does each period, with the same
+/// core::SafetySupervisor (supervisor_config() maps these keys onto it).
 struct ControlSettings {
   ControllerKind controller = ControllerKind::kFnn;
   double reference_force_n = 750.0;
@@ -38,11 +40,15 @@ struct ControlSettings {
   double controller_period_s = 0.008;  ///< controller step period (one PMC scan)
   core::ConditioningMode conditioning = core::ConditioningMode::kToothPeak;
   double lowpass_cutoff_hz = 10.0;     ///< conditioning kLowPass only
-  double min_override_pct = 10.0;      ///< supervisor clamp
-  double max_override_pct = 250.0;
-  double max_override_step_pct = 20.0; ///< supervisor slew limit per controller step
-  double air_override_pct = 100.0;     ///< override while not cutting (AFC's idle feed)
-  double cut_detect_force_n = 150.0;   ///< conditioned force above which the tool is cutting
+  double min_override_pct = 10.0;      ///< supervisor clamp (AFC FMIN)
+  double max_override_pct = 250.0;     ///< AFC FMAX
+  double slew_up_pct_per_s = 200.0;    ///< supervisor override rise limit (the daemon's default)
+  double slew_down_pct_per_s = 10000.0; ///< supervisor override fall limit
+  double air_override_pct = 100.0;     ///< override while not cutting (AFC FIDL)
+  double entry_override_pct = 80.0;    ///< override over the first entry_time_s of each cut (AFC FENT)
+  double entry_time_s = 0.1;
+  double cut_detect_force_n = 150.0;   ///< conditioned force above which the tool is cutting (out at half)
+  double overload_force_n = 1500.0;    ///< FMIN at once above this, feed hold if it persists (AFC OVLD)
   double settle_band_pct = 5.0;        ///< settling band around the reference for the summary
   double trace_period_s = 0.008;       ///< CSV row period
 };
@@ -67,6 +73,10 @@ struct Scenario {
   core::ConstantFeedControllerConfig constant;
   core::FnnFeedControllerConfig fnn;
 };
+
+/// The daemon's supervisor set up from the scenario's control keys; the
+/// settings the scenario has no key for keep the daemon's defaults.
+[[nodiscard]] core::SafetySupervisorConfig supervisor_config(const ControlSettings& control);
 
 /// The paper's set-up with the Fig. 5 depth steps (scenarios/fig05_*.yaml), used as
 /// the template of the reference scenarios and by `cncfnn-sim default-scenario`.

@@ -104,9 +104,13 @@ void visit_control(ScenarioVisitor& v, ControlSettings& c) {
   v.number("lowpass_cutoff_hz", c.lowpass_cutoff_hz, Range::closed(0.1, 1000.0), 1.0);
   v.number("min_override_pct", c.min_override_pct, Range::closed(0.0, 254.0), 1.0);
   v.number("max_override_pct", c.max_override_pct, Range::closed(0.0, 254.0), 1.0);
-  v.number("max_override_step_pct", c.max_override_step_pct, Range::closed(1.0, 254.0), 1.0);
+  v.number("slew_up_pct_per_s", c.slew_up_pct_per_s, Range::open_closed(0.0, 1e5), 1.0);
+  v.number("slew_down_pct_per_s", c.slew_down_pct_per_s, Range::open_closed(0.0, 1e5), 1.0);
   v.number("air_override_pct", c.air_override_pct, Range::closed(0.0, 254.0), 1.0);
+  v.number("entry_override_pct", c.entry_override_pct, Range::closed(0.0, 254.0), 1.0);
+  v.number("entry_time_ms", c.entry_time_s, Range::closed(0.0, 10000.0), kMs);
   v.number("cut_detect_force_n", c.cut_detect_force_n, Range::closed(1.0, 20000.0), 1.0);
+  v.number("overload_force_n", c.overload_force_n, Range::closed(1.0, 1e5), 1.0);
   v.number("settle_band_pct", c.settle_band_pct, Range::closed(0.1, 50.0), 1.0);
   v.number("trace_period_ms", c.trace_period_s, Range::closed(0.1, 1000.0), kMs);
   v.end();

@@ -98,7 +98,7 @@ double reach_mm(const Scenario& s) {
 // the stepped feed fit.
 double step_position_mm(const Scenario& s) {
   const PiGpmSettings& g = s.pi_gpm;
-  const double u0 = s.control.air_override_pct;
+  const double u0 = s.control.entry_override_pct;  // the supervisor hands over at FENT
   const double v0 = s.machine.cnc.programmed_feed_mm_per_min * u0 / 100.0 / 60.0;
   const double v1 = s.machine.cnc.programmed_feed_mm_per_min * (u0 + g.step_override_pct) / 100.0 / 60.0;
   const double reach = reach_mm(s);
@@ -117,7 +117,7 @@ double step_position_mm(const Scenario& s) {
 
 StepTestRecord run_step_test(const Scenario& scenario) {
   const PiGpmSettings& g = scenario.pi_gpm;
-  const double u_top = scenario.control.air_override_pct + g.step_override_pct;
+  const double u_top = scenario.control.entry_override_pct + g.step_override_pct;
   if (u_top > scenario.control.max_override_pct) {
     throw std::runtime_error("step test: override " + std::to_string(u_top) + " % after the step exceeds " +
                              "control.max_override_pct");

@@ -11,6 +11,8 @@
 #include <string>
 
 #include "cncfnn_lcm/status_t.hpp"
+#include "core/safety_supervisor.hpp"
+#include "sim/run_report.hpp"
 
 namespace {
 
@@ -40,12 +42,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "cncfnn-lcm2csv: %s: cannot create\n", argv[2]);
     return 2;
   }
-  std::fprintf(out,
-               "t_s,x_mm,axial_depth_mm,radial_depth_mm,fx_n,fy_n,fz_n,controlled_force_n,reference_n,"
-               "override_command_pct,override_applied_pct,feed_mm_per_min,phase,cost,fault_flags,cutting\n");
+  std::fprintf(out, "%s\n", cncfnn::sim::trace_csv_header().c_str());  // the simulator's columns: one plot script
   long rows = 0, undecodable = 0;
   std::int64_t t0 = -1;
-  constexpr int kModeControl = 3;  // core::SupervisorMode::kControl
+  constexpr int kModeControl = static_cast<int>(cncfnn::core::SupervisorMode::kControl);
   for (const lcm::LogEvent* ev = log.readNextEvent(); ev != nullptr; ev = log.readNextEvent()) {
     if (ev->channel != "CNCFNN_STATUS") continue;
     cncfnn_lcm::status_t s{};
@@ -54,10 +54,11 @@ int main(int argc, char** argv) {
       continue;
     }
     if (t0 < 0) t0 = s.t_ns;
-    std::fprintf(out, "%.4f,nan,nan,nan,%.2f,0,0,%.2f,%.1f,%d,%d,%.2f,%s,%.6g,%d,%d\n",
+    std::fprintf(out, "%.4f,nan,nan,nan,%.2f,0,0,%.2f,%.1f,%d,%d,%.2f,%s,%.6g,%d,%d,%s\n",
                  static_cast<double>(s.t_ns - t0) * 1e-9, s.force_raw_n, s.force_n, s.reference_n,
                  s.override_cmd_pct, s.override_applied_pct, s.feed_mm_per_min, phase_name(s.phase), s.cost,
-                 s.sensor_faults, s.mode == kModeControl ? 1 : 0);
+                 s.sensor_faults, s.mode == kModeControl ? 1 : 0,
+                 cncfnn::core::to_string(static_cast<cncfnn::core::SupervisorMode>(s.mode)));
     ++rows;
   }
   if (out != stdout) std::fclose(out);

@@ -56,7 +56,7 @@ void write_file(const std::filesystem::path& path, const std::string& text) {
 }
 
 sim::RunSummary run_one(const sim::Scenario& scenario, core::FeedController& controller,
-                        const std::filesystem::path& out_dir, bool write_trace) {
+                        sim::Supervision supervision, const std::filesystem::path& out_dir, bool write_trace) {
   const std::string stem = scenario.name + "-" + std::string(controller.name());
   std::ofstream csv;
   sim::ClosedLoopRunner::TraceSink sink;
@@ -66,7 +66,7 @@ sim::RunSummary run_one(const sim::Scenario& scenario, core::FeedController& con
     csv << sim::trace_csv_header() << '\n';
     sink = [&csv](const sim::TraceRow& r) { csv << sim::trace_csv_row(r) << '\n'; };
   }
-  sim::ClosedLoopRunner runner(scenario, controller);
+  sim::ClosedLoopRunner runner(scenario, controller, supervision);
   sim::RunSummary summary = runner.run(sink, progress_bar(stem));
   write_file(out_dir / (stem + ".json"), sim::summary_to_json(summary));
   return summary;
@@ -147,7 +147,7 @@ int main(int argc, char** argv) {
             fnn->load_model(config::load_model(model_in));
           }
         }
-        summaries.push_back(run_one(s, *controller, out_dir, !no_trace));
+        summaries.push_back(run_one(s, *controller, sim::supervision_for(kind), out_dir, !no_trace));
         std::cout << sim::summary_to_json(summaries.back());
       }
       if (!model_out.empty()) {
@@ -175,10 +175,10 @@ int main(int argc, char** argv) {
         } else {
           controller = sim::make_controller(s, k);
         }
-        runs.push_back(run_one(s, *controller, out_dir, !no_trace));
+        runs.push_back(run_one(s, *controller, sim::supervision_for(k), out_dir, !no_trace));
       }
       sim::ReactionBoundController floor(sim::reaction_bound_config(s));
-      const sim::RunSummary floor_run = run_one(s, floor, out_dir, false);
+      const sim::RunSummary floor_run = run_one(s, floor, sim::Supervision::kDaemon, out_dir, !no_trace);
       const std::string overshoot = sim::overshoot_markdown(runs, floor_run);
       std::cout << sim::comparison_table(runs) << "\novershoot per step-up beside the loop's floor"
                 << " (react at once: docs/reproduction.md)\n" << overshoot;

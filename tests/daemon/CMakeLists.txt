@@ -26,6 +26,5 @@ cncfnn_add_test(test_daemon_integration SOURCES daemon_integration_test.cpp
 target_compile_definitions(test_daemon_integration PRIVATE
   CNCFNN_SOURCE_DIR="${PROJECT_SOURCE_DIR}" CNCFNND_PATH="$<TARGET_FILE:cncfnnd>")
 add_dependencies(test_daemon_integration cncfnnd)
-cncfnn_add_test(test_tooth_peak_tracker SOURCES tooth_peak_tracker_test.cpp LIBS cncfnn_daemon_rt)
 cncfnn_add_test(test_daemon_cycle_can_link SOURCES daemon_cycle_can_link_test.cpp LIBS cncfnn_daemon_cycle)
 target_compile_definitions(test_daemon_cycle_can_link PRIVATE CNCFNN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -12,6 +12,15 @@
 namespace cncfnn::sim {
 namespace {
 
+std::vector<TraceRow> run(const Scenario& s, Supervision supervision, RunSummary* summary) {
+  auto controller = make_controller(s, s.control.controller);
+  ClosedLoopRunner runner(s, *controller, supervision);
+  std::vector<TraceRow> rows;
+  const RunSummary r = runner.run([&rows](const TraceRow& row) { rows.push_back(row); });
+  if (summary != nullptr) *summary = r;
+  return rows;
+}
+
 // A short cut: air, entry, 2 mm, step to 3 mm.
 Scenario short_scenario(ControllerKind kind) {
   Scenario s = default_scenario();
@@ -24,12 +33,7 @@ Scenario short_scenario(ControllerKind kind) {
 }
 
 std::vector<TraceRow> run(const Scenario& s, RunSummary* summary = nullptr) {
-  auto controller = make_controller(s, s.control.controller);
-  ClosedLoopRunner runner(s, *controller);
-  std::vector<TraceRow> rows;
-  const RunSummary r = runner.run([&rows](const TraceRow& row) { rows.push_back(row); });
-  if (summary != nullptr) *summary = r;
-  return rows;
+  return run(s, supervision_for(s.control.controller), summary);
 }
 
 TEST(ClosedLoopRunner, SameSeedGivesAnIdenticalTrace) {
@@ -81,6 +85,46 @@ TEST(ClosedLoopRunner, AirCutReadsNoForceAndRunsAtTheAirOverride) {
   EXPECT_GT(air_rows, 10);
 }
 
+TEST(ClosedLoopRunner, EachCutEntersAtTheEntryFeedThenHandsOverToTheController) {
+  Scenario s = short_scenario(ControllerKind::kPi);
+  s.control.entry_override_pct = 70.0;
+  const std::vector<TraceRow> rows = run(s);
+  std::size_t first_entry = rows.size(), first_control = rows.size();
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    if (first_entry == rows.size() && rows[i].supervisor_mode == core::SupervisorMode::kEntry) first_entry = i;
+    if (first_control == rows.size() && rows[i].supervisor_mode == core::SupervisorMode::kControl) first_control = i;
+  }
+  ASSERT_LT(first_entry, first_control);
+  ASSERT_LT(first_control, rows.size());
+  // 100 ms of entry at 8 ms rows; the override falls from FIDL to FENT and stays there.
+  EXPECT_NEAR(rows[first_control].t_s - rows[first_entry].t_s, s.control.entry_time_s, 0.009);
+  EXPECT_EQ(rows[first_control - 1].override_command_pct, 70.0);
+  EXPECT_TRUE(rows[first_entry].cutting);
+}
+
+TEST(ClosedLoopRunner, OverloadCutsTheOverrideToFminAtOnceThenHoldsTheFeed) {
+  Scenario s = short_scenario(ControllerKind::kConstant);  // a controller that never backs off
+  s.constant.override_pct = 200.0;
+  s.control.overload_force_n = 1000.0;
+  s.time_limit_s = 20.0;
+  RunSummary summary;
+  const std::vector<TraceRow> rows = run(s, Supervision::kDaemon, &summary);
+  std::size_t first = rows.size();
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    if (rows[i].supervisor_mode == core::SupervisorMode::kOverload) {
+      first = i;
+      break;
+    }
+  }
+  ASSERT_LT(first, rows.size());
+  EXPECT_EQ(rows[first].override_command_pct, s.control.min_override_pct);  // no slew on the way down
+  EXPECT_EQ(rows.back().supervisor_mode, core::SupervisorMode::kFeedHold);
+  EXPECT_NEAR(rows.back().feed_mm_per_min, 0.0, 1e-6);
+  EXPECT_TRUE(summary.feed_hold);
+  EXPECT_FALSE(summary.completed);
+  EXPECT_GE(summary.supervisor_events, 2u);  // overload, then overload feed hold
+}
+
 TEST(ClosedLoopRunner, ConstantControllerRunsTheProgrammedFeed) {
   RunSummary summary;
   const std::vector<TraceRow> rows = run(short_scenario(ControllerKind::kConstant), &summary);
@@ -118,11 +162,13 @@ TEST(ClosedLoopRunner, EveryControllerStaysBoundedOnEveryBundledScenario) {
     for (auto kind : {ControllerKind::kFnn, ControllerKind::kFuzzy, ControllerKind::kPi, ControllerKind::kConstant,
                       ControllerKind::kPiGpm}) {
       auto controller = make_controller(s, kind);
-      ClosedLoopRunner runner(s, *controller);
+      ClosedLoopRunner runner(s, *controller, supervision_for(kind));
       const RunSummary r = runner.run();
       EXPECT_TRUE(r.completed) << f.path() << " " << to_string(kind);
       EXPECT_TRUE(std::isfinite(r.peak_force_n)) << f.path() << " " << to_string(kind);
       EXPECT_LT(r.peak_force_n, 2.0 * s.control.reference_force_n) << f.path() << " " << to_string(kind);
+      // No overload, breakage or sensor event on a healthy cut (no false alarm).
+      EXPECT_EQ(r.supervisor_events, 0u) << f.path() << " " << to_string(kind);
     }
   }
 }

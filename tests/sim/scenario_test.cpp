@@ -123,6 +123,28 @@ TEST(Scenario, PiGpmSectionIsReadAndOutOfRangeMarginsAreRejected) {
   EXPECT_NE(e.find("pi_gpm.phase_margin_deg = 90: must be in (0, 90)"), std::string::npos) << e;
 }
 
+TEST(Scenario, ControlKeysSetUpTheDaemonsSupervisorAndOverloadMustExceedCutDetection) {
+  std::string yaml = with(default_yaml(), "slew_up_pct_per_s", "300");
+  yaml = with(yaml, "entry_time_ms", "50");
+  const Scenario s = parse_scenario(yaml, "s.yaml");
+  const core::SafetySupervisorConfig sup = supervisor_config(s.control);
+  EXPECT_DOUBLE_EQ(sup.slew_up_pct_per_s, 300.0);
+  EXPECT_DOUBLE_EQ(sup.slew_down_pct_per_s, s.control.slew_down_pct_per_s);
+  EXPECT_DOUBLE_EQ(sup.entry_time_s, 0.05);
+  EXPECT_DOUBLE_EQ(sup.entry_override_pct, s.control.entry_override_pct);
+  EXPECT_DOUBLE_EQ(sup.override_min_pct, s.control.min_override_pct);
+  EXPECT_DOUBLE_EQ(sup.override_max_pct, s.control.max_override_pct);
+  EXPECT_DOUBLE_EQ(sup.idle_override_pct, s.control.air_override_pct);
+  EXPECT_DOUBLE_EQ(sup.cut_on_force_n, s.control.cut_detect_force_n);
+  EXPECT_DOUBLE_EQ(sup.overload_force_n, s.control.overload_force_n);
+  EXPECT_NO_THROW(core::SafetySupervisor{sup});
+  const std::string bad = with(default_yaml(), "overload_force_n", "100");
+  const int line = line_of(bad, "overload_force_n: 100");
+  const std::string e = error_of(bad);
+  EXPECT_NE(e.find("s.yaml:" + std::to_string(line) + ":"), std::string::npos) << e;
+  EXPECT_NE(e.find("control.overload_force_n = 100: must be > cut_detect_force_n (150)"), std::string::npos) << e;
+}
+
 TEST(Scenario, DuplicateKeyIsRejected) {
   std::string yaml = default_yaml();
   yaml.replace(yaml.find("  teeth: 2\n"), 0, "  teeth: 4\n");

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "cncfnn_lcm/status_t.hpp"
+#include "sim/run_report.hpp"
 
 namespace {
 
@@ -55,8 +56,8 @@ TEST(Lcm2Csv, WritesOneTraceRowPerStatusRecordWithEveryFieldDecoded) {
   std::vector<std::string> lines;
   for (std::string l; std::getline(in, l);) lines.push_back(l);
   ASSERT_EQ(lines.size(), 4u);
-  EXPECT_EQ(lines[0].rfind("t_s,x_mm,axial_depth_mm", 0), 0u);
-  EXPECT_EQ(lines[2], "0.0010,nan,nan,nan,802.25,0,0,749.50,750.0,97,98,135.75,sn,0.0125,4,1");
+  EXPECT_EQ(lines[0], cncfnn::sim::trace_csv_header());  // the simulator's columns: one plot script for both
+  EXPECT_EQ(lines[2], "0.0010,nan,nan,nan,802.25,0,0,749.50,750.0,97,98,135.75,sn,0.0125,4,1,control");
   fs::remove_all(dir);
 }
 

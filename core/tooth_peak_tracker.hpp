@@ -7,7 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace cncfnn::daemon {
+namespace cncfnn::core {
 
 class ToothPeakTracker {
  public:
@@ -34,4 +34,4 @@ class ToothPeakTracker {
   double peak_n_ = 0.0;
 };
 
-}  // namespace cncfnn::daemon
+}  // namespace cncfnn::core

@@ -1,4 +1,4 @@
-#include "daemon/tooth_peak_tracker.hpp"
+#include "core/tooth_peak_tracker.hpp"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <limits>
 #include <numbers>
 
-namespace cncfnn::daemon {
+namespace cncfnn::core {
 namespace {
 
 TEST(ToothPeakTracker, OnePeakPerToothPeriodOfTheResultant) {
@@ -34,4 +34,4 @@ TEST(ToothPeakTracker, SkipsNonFiniteSamples) {
 }
 
 }  // namespace
-}  // namespace cncfnn::daemon
+}  // namespace cncfnn::core
