@@ -240,7 +240,9 @@ SupervisorAssessment SafetySupervisor::assess(const SupervisorInput& in_raw) noe
     fault_causes_ |= bad;
     fault_s_ += dt;
   } else if (fault_) {
-    good_s_ += dt;
+    // Only a cycle with fresh, plausible data counts towards recovery: a
+    // cycle without a frame proves nothing (and must not pause the ramp).
+    if ((flags_ & kSupFlagSuspectHold) == 0) good_s_ += dt;
     if (good_s_ >= cfg_.fault_recover_s) {
       fault_ = false;
       fault_causes_ = kSupFlagNone;

@@ -312,6 +312,21 @@ INSTANTIATE_TEST_SUITE_P(
         FaultCase{"flatline", kSupFlagSensorFlatline, [](SupervisorInput& x) { x.raw_spread_n = 1e-6; }}),
     [](const auto& info) { return std::string(info.param.name); });
 
+TEST(SafetySupervisor, CyclesWithoutAFrameNeitherPauseTheFaultRampNorCountTowardsRecovery) {
+  SupervisorHarness h;
+  h.settle_in_control(700.0, 120.0);
+  // Bad frames (CRC) with a cycle without any frame between them.
+  for (int i = 0; i < 480; ++i) {
+    const bool frame = i % 2 == 0;
+    h.in.fresh = frame;
+    h.in.sensor_causes = frame ? kSensorCauseOther : kSensorCauseNone;
+    h.cycle();
+    ASSERT_EQ(h.last.mode, SupervisorMode::kSensorFault) << "cycle " << i;
+  }
+  // Same schedule as a continuous fault: hold 20 ms, 120 -> 40 % at 200 %/s.
+  EXPECT_EQ(h.last.override_pct, 40);
+}
+
 TEST(SafetySupervisor, ImplausibleRateOfChangeIsASensorFault) {
   SupervisorHarness h;
   h.settle_in_control(700.0, 120.0);
