@@ -54,8 +54,9 @@ class DaemonIntegration : public ::testing::Test {
     dir_ = fs::temp_directory_path() / ("cncfnnd-it-" + std::to_string(getpid()) + "-" + info->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_ / "state");
-    // A port of our own, so parallel tests do not hear each other.
-    port_ = 20000 + static_cast<int>(std::hash<std::string>{}(info->name()) % 20000);
+    // A port of our own, so parallel tests (also those of other build trees
+    // on this host, hence the pid) do not hear each other.
+    port_ = 20000 + static_cast<int>(std::hash<std::string>{}(info->name() + std::to_string(::getpid())) % 20000);
     url_ = "udpm://239.255.76.67:" + std::to_string(port_) + "?ttl=0";
     // The listener gets a big socket buffer: on a loaded host a starved test
     // thread must not lose datagrams (LCM over UDP does not retransmit).
