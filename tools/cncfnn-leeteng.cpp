@@ -18,6 +18,7 @@
 #include "core/fnn5_membership.hpp"
 #include "core/gain_phase_margin.hpp"
 #include "core/lee_teng_network.hpp"
+#include "sim/lee_teng_table1.hpp"
 
 namespace fs = std::filesystem;
 using cncfnn::core::Fnn5Gradient;
@@ -276,20 +277,8 @@ int run_example3(const Settings& s) {
 using cncfnn::core::DeadTimePlant;
 using cncfnn::core::GainPhaseMargins;
 using cncfnn::core::PiGains;
+namespace lee_teng = cncfnn::sim::lee_teng;
 constexpr double kDeg = std::numbers::pi / 180.0;
-
-DeadTimePlant second_order_plant() {
-  // 100 e^{-0.05 s} / (s^2 + 10 s - 5) in the time-constant form of eq. (23).
-  DeadTimePlant p;
-  const double r1 = -5.0 + std::sqrt(30.0);
-  const double r2 = -5.0 - std::sqrt(30.0);
-  p.gain = 100.0 / (r1 * r2);
-  p.denominator[0] = {-1.0 / r1, 1};
-  p.denominator[1] = {-1.0 / r2, 1};
-  p.denominator_count = 2;
-  p.dead_time_s = 0.05;
-  return p;
-}
 
 struct Spec {
   double am, phi_deg;
@@ -365,15 +354,11 @@ Mapping train_mapping(const Settings& s, const DeadTimePlant& plant, int& solved
 }
 
 int run_gpm(const Settings& s) {
-  const std::vector<PlantCase> cases{
-      {"e^{-0.2s}/(s-1)", DeadTimePlant::first_order(-1.0, -1.0, 0.2), true,
-       {{2, 30, 3.3957, 3.7473, 2.0796, 30.6933},
-        {3, 35, 2.3110, 4.4956, 3.0725, 34.2976},
-        {4, 30, 1.7853, 3.8733, 3.9598, 29.2811}}},
-      {"100e^{-0.05s}/(s^2+10s-5)", second_order_plant(), false,
-       {{2, 25, 1.0387, 6.3869, 2.0468, 25.6844},
-        {3.2, 40, 0.6878, 10.9548, 3.1121, 39.0761},
-        {4, 45, 0.5546, 7.9801, 3.8459, 44.3897}}}};
+  std::vector<PlantCase> cases{{"e^{-0.2s}/(s-1)", lee_teng::first_order_plant(), true, {}},
+                               {"100e^{-0.05s}/(s^2+10s-5)", lee_teng::second_order_plant(), false, {}}};
+  for (const lee_teng::Table1Row& r : lee_teng::kTable1) {
+    cases[r.first_order ? 0 : 1].specs.push_back({r.am, r.phi_deg, r.kc, r.ti_s, r.paper_am, r.paper_phi_deg});
+  }
   std::ofstream md = open_out(s, "table1.md");
   md << "Errors are |achieved / specified - 1|, margins computed exactly for the (Kc, Ti) "
         "in the row.\n\n"

@@ -7,26 +7,16 @@
 #include <stdexcept>
 #include <string>
 
+#include "sim/lee_teng_table1.hpp"
+
 namespace cncfnn::core {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
 constexpr double kDeg = kPi / 180.0;
 
-DeadTimePlant first_order_unstable() { return DeadTimePlant::first_order(-1.0, -1.0, 0.2); }
-
-// 100 e^{-0.05 s} / (s^2 + 10 s - 5) = -20 e^{-0.05 s} / ((1 + T1 s)(1 + T2 s)).
-DeadTimePlant second_order_unstable() {
-  DeadTimePlant p;
-  const double r1 = -5.0 + std::sqrt(30.0);
-  const double r2 = -5.0 - std::sqrt(30.0);
-  p.gain = 100.0 / (r1 * r2);
-  p.denominator[0] = {-1.0 / r1, 1};
-  p.denominator[1] = {-1.0 / r2, 1};
-  p.denominator_count = 2;
-  p.dead_time_s = 0.05;
-  return p;
-}
+DeadTimePlant first_order_unstable() { return sim::lee_teng::first_order_plant(); }
+DeadTimePlant second_order_unstable() { return sim::lee_teng::second_order_plant(); }
 
 std::complex<double> loop(const DeadTimePlant& p, const PiGains& pi, double w) {
   return pi.kc * (1.0 + 1.0 / (std::complex<double>(0.0, w) * pi.ti_s)) * p.response(w);
@@ -84,24 +74,16 @@ TEST(GainPhaseMargin, CrossoversSatisfyEqs25To28WhenCheckedWithComplexArithmetic
 // phi_m columns differ from the exact ones by up to 0.9 % and 0.7 degrees
 // (rounded or approximated there); the exact values are pinned here.
 TEST(GainPhaseMargin, RecomputesThePapersTable1Rows) {
-  struct Row {
-    DeadTimePlant plant;
-    double kc, ti, paper_am, paper_phi_deg, exact_am, exact_phi_deg;
-  };
-  const Row rows[] = {
-      {first_order_unstable(), 3.3957, 3.7473, 2.0796, 30.6933, 2.0654, 30.9253},
-      {first_order_unstable(), 2.3110, 4.4956, 3.0725, 34.2976, 3.0512, 34.4216},
-      {first_order_unstable(), 1.7853, 3.8733, 3.9598, 29.2811, 3.9327, 29.4810},
-      {second_order_unstable(), 1.0387, 6.3869, 2.0468, 25.6844, 2.0290, 25.7463},
-      {second_order_unstable(), 0.6878, 10.9548, 3.1121, 39.0761, 3.0874, 39.1847},
-      {second_order_unstable(), 0.5546, 7.9801, 3.8459, 44.3897, 3.8139, 44.5101},
-  };
-  for (const Row& r : rows) {
-    const GainPhaseMargins m = compute_margins(r.plant, PiGains{r.kc, r.ti});
+  // The exact margins of each row of sim::lee_teng::kTable1, in its order.
+  const double exact[6][2] = {{2.0654, 30.9253}, {3.0512, 34.4216}, {3.9327, 29.4810},
+                              {2.0290, 25.7463}, {3.0874, 39.1847}, {3.8139, 44.5101}};
+  for (std::size_t i = 0; i < sim::lee_teng::kTable1.size(); ++i) {
+    const sim::lee_teng::Table1Row& r = sim::lee_teng::kTable1[i];
+    const GainPhaseMargins m = compute_margins(sim::lee_teng::plant_of(r), PiGains{r.kc, r.ti_s});
     ASSERT_TRUE(m.valid());
     EXPECT_TRUE(m.stable());
-    EXPECT_NEAR(m.gain_margin, r.exact_am, 1e-4) << "Kc " << r.kc;
-    EXPECT_NEAR(m.phase_margin_rad / kDeg, r.exact_phi_deg, 1e-4) << "Kc " << r.kc;
+    EXPECT_NEAR(m.gain_margin, exact[i][0], 1e-4) << "Kc " << r.kc;
+    EXPECT_NEAR(m.phase_margin_rad / kDeg, exact[i][1], 1e-4) << "Kc " << r.kc;
     EXPECT_NEAR(m.gain_margin / r.paper_am, 1.0, 0.01) << "Kc " << r.kc;
     EXPECT_NEAR(m.phase_margin_rad / kDeg, r.paper_phi_deg, 0.75) << "Kc " << r.kc;
   }
