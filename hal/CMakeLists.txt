@@ -24,6 +24,7 @@ cncfnn_set_warnings(cncfnn_can_protocol)
 # sockets). Builds on any Linux; needs a CAN kernel (or the HIL VM) to run.
 add_library(cncfnn_hal_socketcan STATIC
   can_bus_state.cpp
+  can_heartbeat.cpp
   socketcan_cnc_interface.cpp
   socketcan_config.cpp
   socketcan_force_source.cpp

@@ -10,6 +10,8 @@
 #include <array>
 #include <cstdint>
 
+#include "hal/socketcan_stats.hpp"
+
 namespace cncfnn::hal {
 
 class CanBusState {
@@ -25,6 +27,13 @@ class CanBusState {
   [[nodiscard]] std::uint64_t bus_off_events() const noexcept { return bus_off_events_; }
   [[nodiscard]] std::uint64_t error_passive_events() const noexcept { return error_passive_events_; }
   [[nodiscard]] std::uint64_t recoveries() const noexcept { return recoveries_; }
+  /// The four counters above into a backend's statistics.
+  void copy_counters_to(SocketCanStats& stats) const noexcept {
+    stats.error_frames = error_frames_;
+    stats.bus_off_events = bus_off_events_;
+    stats.error_passive_events = error_passive_events_;
+    stats.bus_recoveries = recoveries_;
+  }
 
  private:
   bool bus_off_ = false;

@@ -2,6 +2,7 @@
 
 #include <utility>
 
+#include "hal/can_heartbeat.hpp"
 #include "hal/monotonic_clock.hpp"
 
 namespace cncfnn::hal {
@@ -122,7 +123,7 @@ Status SocketCanCncInterface::process(std::span<const CanRxEntry> frames, std::i
     if (e.frame.id == config_.status_id && !e.frame.extended) {
       flags |= handle_status(e.frame, now_ns, out);
     } else if (e.frame.id == heartbeat_id && !e.frame.extended) {
-      flags |= handle_heartbeat(e.frame, now_ns);
+      flags |= accept_heartbeat(e.frame, config_.gateway_node, now_ns, heartbeat_stream_, bus_, stats_, gateway_fault_);
     } else {
       ++stats_.unexpected_id;
     }
@@ -131,10 +132,7 @@ Status SocketCanCncInterface::process(std::span<const CanRxEntry> frames, std::i
   flags |= status_stream_.check_timeout(now_ns, stats_);
   flags |= heartbeat_stream_.check_timeout(now_ns, stats_);
   if (gateway_fault_) flags |= kSensorFaultRange;
-  stats_.error_frames = bus_.error_frames();
-  stats_.bus_off_events = bus_.bus_off_events();
-  stats_.error_passive_events = bus_.error_passive_events();
-  stats_.bus_recoveries = bus_.recoveries();
+  bus_.copy_counters_to(stats_);
   last_flags_ = flags;
   if (flags & kSensorFaultStale) return Status::kStale;
   return flags != 0 ? Status::kFault : Status::kOk;
@@ -163,24 +161,5 @@ std::uint32_t SocketCanCncInterface::handle_status(const can::Frame& f, std::int
   return 0;
 }
 
-std::uint32_t SocketCanCncInterface::handle_heartbeat(const can::Frame& f, std::int64_t now_ns) noexcept {
-  can::HeartbeatPayload p;
-  std::uint8_t counter = 0;
-  const can::DecodeError e = can::decode_heartbeat(f, p, counter);
-  if (e != can::DecodeError::kNone) {
-    ++stats_.rejected[static_cast<std::size_t>(e)];
-    return fault_flag_for(e);
-  }
-  if (p.node_id != config_.gateway_node) {
-    ++stats_.wrong_node;
-    return kSensorFaultFrame;
-  }
-  if (const std::uint32_t seq = heartbeat_stream_.accept(counter, stats_); seq != 0) return seq;
-  bus_.on_valid_frame();
-  heartbeat_stream_.mark_fresh(now_ns);
-  ++stats_.frames_accepted;
-  gateway_fault_ = (p.state == can::NodeState::kFault);
-  return 0;
-}
 
 }  // namespace cncfnn::hal

@@ -57,7 +57,6 @@ class SocketCanCncInterface final : public CncInterface {
  private:
   void start(std::int64_t now_ns) noexcept;
   std::uint32_t handle_status(const can::Frame& f, std::int64_t now_ns, CncState& out) noexcept;
-  std::uint32_t handle_heartbeat(const can::Frame& f, std::int64_t now_ns) noexcept;
 
   SocketCanConfig config_;
   CanSocket socket_;

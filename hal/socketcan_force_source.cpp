@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <utility>
 
+#include "hal/can_heartbeat.hpp"
 #include "hal/monotonic_clock.hpp"
 
 namespace cncfnn::hal {
@@ -76,7 +77,7 @@ Status SocketCanForceSource::process(std::span<const CanRxEntry> frames, std::in
     if (e.frame.id == config_.force_id && !e.frame.extended) {
       flags |= handle_force(e.frame, now_ns, out);
     } else if (e.frame.id == heartbeat_id && !e.frame.extended) {
-      flags |= handle_heartbeat(e.frame, now_ns);
+      flags |= accept_heartbeat(e.frame, config_.dynamometer_node, now_ns, heartbeat_stream_, bus_, stats_, node_fault_);
     } else {
       ++stats_.unexpected_id;
     }
@@ -85,10 +86,7 @@ Status SocketCanForceSource::process(std::span<const CanRxEntry> frames, std::in
   flags |= force_stream_.check_timeout(now_ns, stats_);
   flags |= heartbeat_stream_.check_timeout(now_ns, stats_);
   if (node_fault_) flags |= kSensorFaultRange;
-  stats_.error_frames = bus_.error_frames();
-  stats_.bus_off_events = bus_.bus_off_events();
-  stats_.error_passive_events = bus_.error_passive_events();
-  stats_.bus_recoveries = bus_.recoveries();
+  bus_.copy_counters_to(stats_);
 
   out.fault_flags = flags;
   out.t_ns = out.count > 0 ? now_ns : force_stream_.last_ns();
@@ -123,24 +121,5 @@ std::uint32_t SocketCanForceSource::handle_force(const can::Frame& f, std::int64
   return p.amplifier_overload ? static_cast<std::uint32_t>(kSensorFaultRail) : 0u;
 }
 
-std::uint32_t SocketCanForceSource::handle_heartbeat(const can::Frame& f, std::int64_t now_ns) noexcept {
-  can::HeartbeatPayload p;
-  std::uint8_t counter = 0;
-  const can::DecodeError e = can::decode_heartbeat(f, p, counter);
-  if (e != can::DecodeError::kNone) {
-    ++stats_.rejected[static_cast<std::size_t>(e)];
-    return fault_flag_for(e);
-  }
-  if (p.node_id != config_.dynamometer_node) {
-    ++stats_.wrong_node;
-    return kSensorFaultFrame;
-  }
-  if (const std::uint32_t seq = heartbeat_stream_.accept(counter, stats_); seq != 0) return seq;
-  bus_.on_valid_frame();
-  heartbeat_stream_.mark_fresh(now_ns);
-  ++stats_.frames_accepted;
-  node_fault_ = (p.state == can::NodeState::kFault);
-  return 0;
-}
 
 }  // namespace cncfnn::hal

@@ -48,7 +48,6 @@ class SocketCanForceSource final : public ForceSource {
  private:
   void start(std::int64_t now_ns) noexcept;
   std::uint32_t handle_force(const can::Frame& f, std::int64_t now_ns, ForceBlock& out) noexcept;
-  std::uint32_t handle_heartbeat(const can::Frame& f, std::int64_t now_ns) noexcept;
 
   SocketCanConfig config_;
   CanSocket socket_;
