@@ -142,11 +142,11 @@ void DaemonCycle::maybe_snapshot(std::int64_t now_ns) noexcept {
   ModelSnapshot* slot = wiring_.mailbox->try_begin_write();
   if (slot == nullptr) return;  // service side still busy with the last one: try next cycle
   const core::FnnParams& p = wiring_.fnn->network().params();
-  slot->params.wa = p.wa;  // equal sizes: Eigen copies without allocating
-  slot->params.centre = p.centre;
-  slot->params.sigma = p.sigma;
-  slot->params.we = p.we;
-  slot->params.wf = p.wf;
+  // Every member at once (w23 of FNN5 terms included), so a new parameter
+  // cannot be left out of the saved model. The slot was sized from this
+  // model: equal sizes, so Eigen copies without allocating (counted in
+  // tests/daemon/daemon_cycle_alloc_test.cpp).
+  slot->params = p;
   slot->learner = wiring_.fnn->learner().state();
   wiring_.fnn->learner().rls(0).copy_covariance(slot->covariance);  // presized: no allocation
   slot->t_ns = now_ns;

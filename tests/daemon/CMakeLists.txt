@@ -28,3 +28,5 @@ target_compile_definitions(test_daemon_integration PRIVATE
 add_dependencies(test_daemon_integration cncfnnd)
 cncfnn_add_test(test_daemon_cycle_can_link SOURCES daemon_cycle_can_link_test.cpp LIBS cncfnn_daemon_cycle)
 target_compile_definitions(test_daemon_cycle_can_link PRIVATE CNCFNN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+cncfnn_add_test(test_daemon_cycle_snapshot SOURCES daemon_cycle_snapshot_test.cpp LIBS cncfnn_daemon_cycle cncfnn_sim)
+target_compile_definitions(test_daemon_cycle_snapshot PRIVATE CNCFNN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

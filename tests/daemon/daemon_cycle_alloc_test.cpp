@@ -38,8 +38,11 @@ class SyntheticClock : public RtCycle {
   std::int64_t t_ns_ = 1'000'000'000;
 };
 
-TEST(DaemonCycleAllocation, FullCycleWithLearningAllocatesNothingAndTakesNoLockOver1e5Cycles) {
-  const DaemonConfig cfg = load_daemon_config(std::string(CNCFNN_SOURCE_DIR) + "/config/cncfnnd.yaml");
+class DaemonCycleAllocation : public ::testing::TestWithParam<core::MembershipKind> {};
+
+TEST_P(DaemonCycleAllocation, FullCycleWithLearningAllocatesNothingAndTakesNoLockOver1e5Cycles) {
+  DaemonConfig cfg = load_daemon_config(std::string(CNCFNN_SOURCE_DIR) + "/config/cncfnnd.yaml");
+  cfg.controller.fnn.membership = GetParam();  // FNN5: w23 learning, extrema refresh, bigger snapshots
   hal::BackendConfig b;
   b.machine.machine = sim::default_scenario().machine;
   b.machine.restart_pause_s = 0.2;
@@ -90,6 +93,10 @@ TEST(DaemonCycleAllocation, FullCycleWithLearningAllocatesNothingAndTakesNoLockO
   EXPECT_GE(hw.machine->runs_completed(), 2u);
   EXPECT_GT(records, 50'000u);
 }
+
+INSTANTIATE_TEST_SUITE_P(GaussianAndFnn5Terms, DaemonCycleAllocation,
+                         ::testing::Values(core::MembershipKind::kGaussian, core::MembershipKind::kFnn5),
+                         [](const auto& info) { return std::string(core::to_string(info.param)); });
 
 }  // namespace
 }  // namespace cncfnn::daemon

@@ -1,0 +1,68 @@
+// The model snapshot the real-time cycle hands to the service thread (for
+// LCM and the periodic save) carries every learned parameter: a save must
+// never lose learned data. An FNN5 controller learns w23 too.
+#include <gtest/gtest.h>
+
+#include "core/fnn_feed_controller.hpp"
+#include "daemon/daemon_config.hpp"
+#include "daemon/daemon_cycle.hpp"
+#include "daemon/model_mailbox.hpp"
+#include "hal/backend_factory.hpp"
+#include "sim/scenario.hpp"
+
+namespace cncfnn::daemon {
+namespace {
+
+TEST(DaemonCycleSnapshot, CarriesEveryLearnedParameterOfAnFnn5Model) {
+  DaemonConfig cfg = load_daemon_config(std::string(CNCFNN_SOURCE_DIR) + "/config/cncfnnd.yaml");
+  cfg.controller.fnn.membership = core::MembershipKind::kFnn5;
+  hal::BackendConfig b;
+  b.machine.machine = sim::default_scenario().machine;
+  hal::Backends hw = hal::make_backends(b);
+  core::FnnFeedController fnn(cfg.controller.fnn);
+  const core::FnnModel initial = fnn.model();
+  ModelMailbox mailbox(ModelSnapshot{initial.params, initial.learner, initial.covariance.at(0), 0});
+  SpscChannel<TelemetryRecord> telemetry(8192);
+  SpscChannel<EventRecord> events(1024);
+  DaemonCycle cycle(cfg, CycleWiring{*hw.force, *hw.cnc, fnn, &fnn, telemetry, events, &mailbox});
+  hw.force->activate();
+  hw.cnc->activate();
+
+  CycleContext ctx;
+  ctx.wake.dt_ns = 1'000'000;
+  ctx.wake.now_ns = 1'000'000'000;
+  auto run = [&](int cycles) {
+    for (int i = 0; i < cycles; ++i, ++ctx.cycle) {
+      ctx.wake.now_ns += ctx.wake.dt_ns;
+      ctx.wake.deadline_ns = ctx.wake.now_ns;
+      (void)cycle.run_cycle(ctx);
+      TelemetryRecord r;
+      while (telemetry.try_pop(r)) {
+      }
+      EventRecord e;
+      while (events.try_pop(e)) {
+      }
+    }
+  };
+  run(20'000);  // 20 s: the first cut and some learning
+  ASSERT_GT(cycle.counters().controller_steps.load(), 1'000u);
+  const core::FnnParams& now = fnn.network().params();
+  ASSERT_GT((now.w23 - initial.params.w23).cwiseAbs().maxCoeff(), 0.0) << "w23 did not learn";
+
+  mailbox.release();  // drop the stale snapshot; the next due cycle writes a new one
+  run(static_cast<int>(cfg.telemetry.model_period_s * 1000.0) + 1);
+  const ModelSnapshot* s = mailbox.try_read();
+  ASSERT_NE(s, nullptr);
+  // The snapshot is taken at the end of a cycle; the parameters may have
+  // moved since, so compare against the snapshot's own learner counter.
+  EXPECT_EQ(s->learner.updates, fnn.learner().state().updates);
+  EXPECT_EQ(s->params.wa, now.wa);
+  EXPECT_EQ(s->params.centre, now.centre);
+  EXPECT_EQ(s->params.sigma, now.sigma);
+  EXPECT_EQ(s->params.we, now.we);
+  EXPECT_EQ(s->params.wf, now.wf);
+  EXPECT_EQ(s->params.w23, now.w23);
+}
+
+}  // namespace
+}  // namespace cncfnn::daemon
