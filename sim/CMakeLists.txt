@@ -21,6 +21,7 @@ add_library(cncfnn_sim STATIC
   second_order_filter.cpp
   spindle_load_meter.cpp
   cut_static_response.cpp
+  machining_time_bound.cpp
   coupled_scenario.cpp
   coupled_controllers.cpp
   coupled_runner.cpp

@@ -8,16 +8,21 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <iostream>
 #include <optional>
+#include <sstream>
+#include <utility>
 
 #include "config/config_error.hpp"
 #include "config/model_store.hpp"
 #include "core/fnn_feed_controller.hpp"
 #include "sim/closed_loop_runner.hpp"
+#include "sim/machining_time_bound.hpp"
 #include "sim/reaction_bound_controller.hpp"
 #include "sim/run_report.hpp"
 #include "sim/scenario.hpp"
@@ -70,6 +75,27 @@ sim::RunSummary run_one(const sim::Scenario& scenario, core::FeedController& con
   sim::RunSummary summary = runner.run(sink, progress_bar(stem));
   write_file(out_dir / (stem + ".json"), sim::summary_to_json(summary));
   return summary;
+}
+
+// The machining-time bound at the reference and at the constant feed's peak
+// force, beside the constant run's time.
+std::string bound_markdown(const sim::Scenario& s, const std::vector<sim::RunSummary>& runs) {
+  const auto constant = std::find_if(runs.begin(), runs.end(), [](const sim::RunSummary& r) {
+    return r.controller == "constant";
+  });
+  if (constant == runs.end() || !constant->completed) return "";
+  std::ostringstream md;
+  md.setf(std::ios::fixed);
+  md.precision(2);
+  md << "| force limit | bound [s] | below constant [%] |\n|---|---:|---:|\n";
+  const std::pair<std::string, double> limits[] = {
+      {"reference", s.control.reference_force_n}, {"constant's peak", constant->peak_force_n}};
+  for (const auto& [name, limit] : limits) {
+    const sim::MachiningTimeBound b = sim::machining_time_bound(s, limit);
+    md << "| " << name << " " << std::setprecision(0) << limit << " N | " << std::setprecision(2) << b.time_s
+       << " | " << std::setprecision(1) << 100.0 * (1.0 - b.time_s / constant->machining_time_s) << " |\n";
+  }
+  return md.str();
 }
 
 }  // namespace
@@ -180,9 +206,11 @@ int main(int argc, char** argv) {
       sim::ReactionBoundController floor(sim::reaction_bound_config(s));
       const sim::RunSummary floor_run = run_one(s, floor, sim::Supervision::kDaemon, out_dir, !no_trace);
       const std::string overshoot = sim::overshoot_markdown(runs, floor_run);
+      const std::string bound = bound_markdown(s, runs);
       std::cout << sim::comparison_table(runs) << "\novershoot per step-up beside the loop's floor"
-                << " (react at once: docs/reproduction.md)\n" << overshoot;
-      if (!markdown.empty()) write_file(markdown, sim::comparison_markdown(runs) + "\n" + overshoot);
+                << " (react at once: docs/reproduction.md)\n" << overshoot
+                << "\nmachining-time bound for any controller (perfect regulation: docs/reproduction.md)\n" << bound;
+      if (!markdown.empty()) write_file(markdown, sim::comparison_markdown(runs) + "\n" + overshoot + "\n" + bound);
       return 0;
     }
   } catch (const config::ConfigError& e) {

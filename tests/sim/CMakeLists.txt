@@ -19,3 +19,4 @@ add_test(NAME cncfnn_sim_coupled_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/coupled
 set_tests_properties(cncfnn_sim_coupled_cli PROPERTIES LABELS unit)
 cncfnn_add_test(test_sim_pi_gpm SOURCES pi_gpm_test.cpp LIBS cncfnn_sim)
 target_compile_definitions(test_sim_pi_gpm PRIVATE CNCFNN_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+cncfnn_add_test(test_sim_machining_time_bound SOURCES machining_time_bound_test.cpp LIBS cncfnn_sim)
