@@ -162,6 +162,7 @@ LearnResult CombinedLearner::ebp_step(FnnNetwork& network,
   candidate_.wf = now.wf - eta_f * grad_.wf;
   candidate_.we = now.we;
   candidate_.w23 = now.w23 - eta_w * grad_.w23;
+  candidate_.fnn5_anchor = now.fnn5_anchor;  // not trained; re-located below (equal sizes: no allocation)
   r.flags |= apply_guards(candidate_);
   if (!candidate_.all_finite()) {
     r.flags |= kControllerFlagUpdateRejected;

@@ -119,6 +119,18 @@ class Fnn5Membership {
   /// a network normalises over the part of the interval its input can reach.
   Fnn5NormaliseResult normalise(Fnn5Normalisation mode, double from, double to) noexcept;
 
+  /// kNormalised: the arg-min x_lo and arg-max x_hi that normalise() located,
+  /// as (x - centre) / sigma, so they move with the term. A saved model keeps
+  /// them (FnnParams::fnn5_anchor): a reloaded term is the running one exactly.
+  [[nodiscard]] double anchor_lo() const noexcept { return t_lo_; }
+  [[nodiscard]] double anchor_hi() const noexcept { return t_hi_; }
+  /// Sets x_lo, x_hi without searching (any finite values; the value formula
+  /// stays defined: 0 when e(x_hi) <= e(x_lo)).
+  void set_anchors(double lo, double hi) noexcept {
+    t_lo_ = lo;
+    t_hi_ = hi;
+  }
+
   [[nodiscard]] double centre() const noexcept { return centre_; }
   [[nodiscard]] double sigma() const noexcept { return sigma_; }
   [[nodiscard]] double zeta() const noexcept { return zeta_; }

@@ -196,6 +196,7 @@ void FnnFeedController::checkpoint() noexcept {
   good_params_.we = p.we;
   good_params_.wf = p.wf;
   good_params_.w23 = p.w23;  // same size since construction: no allocation
+  good_params_.fnn5_anchor = p.fnn5_anchor;  // FNN5: the network is restored exactly
 }
 
 void FnnFeedController::restore_checkpoint() noexcept {
@@ -206,7 +207,9 @@ void FnnFeedController::restore_checkpoint() noexcept {
   p.we = good_params_.we;
   p.wf = good_params_.wf;
   p.w23 = good_params_.w23;
-  network_.refresh_fnn5_extrema();  // FNN5: normalise the restored terms (no-op for Gaussians)
+  // FNN5: the checkpointed anchors, so the restored network is the checkpointed
+  // one bit for bit (no re-location: that could move a term to another extremum).
+  p.fnn5_anchor = good_params_.fnn5_anchor;
   learner_.reset();
   have_last_force_ = false;
   have_command_ = false;

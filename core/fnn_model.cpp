@@ -11,6 +11,9 @@ void FnnModel::validate() const {
   shape.validate();
   if (!params.matches(shape)) throw std::invalid_argument("model parameters do not match its shape");
   if (!params.all_finite()) throw std::invalid_argument("model parameters are not all finite");
+  if (!params.anchors_valid()) {
+    throw std::invalid_argument("model has an FNN5 anchor outside [-2, 2] or only one of a term's two");
+  }
   if ((params.sigma.array() <= 0.0).any()) throw std::invalid_argument("model has a width <= 0");
   if (we_initial.rows() != shape.outputs || we_initial.cols() != shape.rules()) {
     throw std::invalid_argument("model initial consequents do not match its shape");

@@ -2,6 +2,7 @@
 
 #include <array>
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <vector>
 
@@ -166,6 +167,27 @@ void read_memberships(const Parser& p, long version, FnnShape& shape) {
   }
 }
 
+// fnn5_anchor <r> <x_lo> <x_hi>: one line per w23 row, in order, the first
+// already read. Each value finite and in the term's interval [-2, 2] (as
+// (x - centre) / sigma; rounding of up to 1e-9 allowed, FnnParams::anchors_valid).
+void read_anchors(Parser& p, const FnnShape& shape, FnnParams& params) {
+  if (!shape.any_fnn5()) p.fail("'fnn5_anchor' in a model without FNN5 inputs (membership is all gaussian)");
+  const long rows = static_cast<long>(params.fnn5_anchor.rows());
+  for (long r = 0; r < rows; ++r) {
+    if (r > 0) p.expect_line("fnn5_anchor");
+    p.expect_count(4);
+    if (p.integer(1, r, r) != r) p.fail("fnn5_anchor rows out of order");
+    for (std::size_t c = 0; c < 2; ++c) {
+      const double v = p.number(2 + c);
+      if (!(std::abs(v) <= 2.0 + 1e-9)) {
+        p.fail(cat("fnn5_anchor ", std::to_string(r), " ", c == 0 ? "x_lo" : "x_hi", " = ", p.word(2 + c),
+                   ": must be finite and in [-2, 2] ((x - centre) / sigma on the term's interval)"));
+      }
+      params.fnn5_anchor(r, static_cast<Eigen::Index>(c)) = v;
+    }
+  }
+}
+
 std::string_view phase_name(LearningPhase ph) {
   switch (ph) {
     case LearningPhase::kFrozen: return "frozen";
@@ -210,6 +232,15 @@ std::string model_to_text(const FnnModel& m) {
       s.append("w23 ").append(std::to_string(r));
       put_row(s, m.params.w23.row(r));
       s += "\n";
+    }
+    // The eq. (22) anchors, if located (validate(): a row is both NaN or both
+    // finite); all rows or none, so a partly located network writes none.
+    if (m.params.fnn5_anchor.allFinite()) {
+      for (Eigen::Index r = 0; r < m.params.fnn5_anchor.rows(); ++r) {
+        s.append("fnn5_anchor ").append(std::to_string(r));
+        put_row(s, m.params.fnn5_anchor.row(r));
+        s += "\n";
+      }
     }
   }
   s += "wf";
@@ -288,7 +319,14 @@ FnnModel model_from_text(std::string_view text, std::string_view source) {
       p.read_row(m.params.w23.row(r), 2);
     }
   }
-  p.expect_line("wf");
+  // Optional FNN5 anchors (absent: NaN, located when the model is loaded).
+  if (!p.next()) p.fail("file ends before 'wf' (truncated?)");
+  if (p.word(0) == "fnn5_anchor") {
+    read_anchors(p, m.shape, m.params);
+    p.expect_line("wf");
+  } else if (p.word(0) != "wf") {
+    p.fail(cat("expected '", m.shape.any_fnn5() ? "fnn5_anchor' or 'wf" : "wf", "', found '", p.word(0), "'"));
+  }
   p.read_row(m.params.wf, 1);
   for (int k = 0; k < k_out; ++k) {
     p.expect_line("we");

@@ -13,6 +13,13 @@
 //   w23 <r> <N values>               FNN5 inputs' terms only, N = kFnn5Components;
 //                                    r = FnnShape::fnn5_row(i, j): FNN5 inputs
 //                                    before i times T, plus j (fnn_params.hpp)
+//   fnn5_anchor <r> <x_lo> <x_hi>    optional, FNN5 only: one line per w23 row,
+//                                    all rows or none; the eq. (22) anchors of
+//                                    term r as (x - centre) / sigma, each in
+//                                    [-2, 2] (FnnParams::fnn5_anchor). Absent:
+//                                    located when the model is loaded, which can
+//                                    pick another extremum than the running
+//                                    network had (docs/lee-teng.md)
 //   wf <m values>
 //   we <k> <S values>                one line per output
 //   we_initial <k> <S values>        one line per output
@@ -23,6 +30,11 @@
 // Version 1 (still read, no longer written) is the same except that the shape
 // line carries one membership word for every input ("... min fnn5"); with
 // every input FNN5 its w23 rows are the same as version 2's.
+//
+// The anchor lines came after version 2 was first written, without a version
+// bump: they are optional, a version-2 file without them reads as before, and
+// no version-2 file had left the project then (the only reader that rejects
+// them is a development build of the same day).
 //
 // Doubles are written with 17 significant digits, so a round trip is exact.
 // Parsing checks everything and reports "SOURCE:LINE: problem".

@@ -62,13 +62,25 @@ void FnnNetwork::set_params(const FnnParams& params) {
   params_.we = params.we;
   params_.wf = params.wf;
   params_.w23 = params.w23;
-  refresh_fnn5_extrema();
+  params_.fnn5_anchor = params.fnn5_anchor;  // equal sizes (matches()): no allocation
+  locate_unset_fnn5_anchors();
+}
+
+void FnnNetwork::locate_unset_fnn5_anchors() noexcept {
+  for (int t = 0; t < fnn5_term_count(); ++t) {
+    if (!std::isfinite(params_.fnn5_anchor(t, 0)) || !std::isfinite(params_.fnn5_anchor(t, 1))) {
+      refresh_fnn5_extrema(t);
+    }
+  }
 }
 
 void FnnNetwork::refresh_fnn5_extrema(int term) noexcept {
   if (term < 0 || term >= fnn5_term_count()) return;
   // Whole interval (eq. 22); normalise() in the kNormalised form only moves x_lo, x_hi.
-  fnn5_term(term).normalise(Fnn5Normalisation::kMinMax);
+  Fnn5Membership& m = fnn5_term(term);
+  m.normalise(Fnn5Normalisation::kMinMax);
+  params_.fnn5_anchor(term, 0) = m.anchor_lo();  // the parameters carry them (fnn_params.hpp)
+  params_.fnn5_anchor(term, 1) = m.anchor_hi();
 }
 
 void FnnNetwork::refresh_fnn5_extrema() noexcept {
@@ -81,6 +93,7 @@ Fnn5Membership FnnNetwork::fnn5_membership(int i, int j) const noexcept {
   Fnn5Membership term = fnn5_[static_cast<std::size_t>(row)];
   term.set_centre(params_.centre(i, j));
   term.set_sigma(params_.sigma(i, j));
+  term.set_anchors(params_.fnn5_anchor(row, 0), params_.fnn5_anchor(row, 1));
   auto w = term.weights();
   for (int k = 0; k < kFnn5Components; ++k) {
     w[static_cast<std::size_t>(k)] = params_.w23(row, k);
@@ -395,6 +408,7 @@ Fnn5Membership& FnnNetwork::fnn5_term(int row) noexcept {
   Fnn5Membership& term = fnn5_[static_cast<std::size_t>(row)];
   term.set_centre(params_.centre(i, j));
   term.set_sigma(params_.sigma(i, j));
+  term.set_anchors(params_.fnn5_anchor(row, 0), params_.fnn5_anchor(row, 1));
   auto w = term.weights();
   for (int k = 0; k < kFnn5Components; ++k) {
     w[static_cast<std::size_t>(k)] = params_.w23(row, k);

@@ -62,18 +62,24 @@ class FnnNetwork {
   /// Direct access for the learner. Keep sizes unchanged.
   [[nodiscard]] FnnParams& mutable_params() noexcept { return params_; }
   /// Copies values (sizes must match; checked, throws std::invalid_argument).
-  /// FNN5: then re-locates every term's extrema (refresh_fnn5_extrema()).
+  /// FNN5: keeps the given anchors (FnnParams::fnn5_anchor) where they are
+  /// finite, so a saved or checkpointed network comes back bit for bit, and
+  /// locates the rows that are NaN (locate_unset_fnn5_anchors()).
   void set_params(const FnnParams& params);
 
   // FNN5 terms (inputs of MembershipKind::kFnn5; the others are untouched).
-  // Term index = its w23 row, FnnShape::fnn5_row(i, j). Each term keeps the arg-min / arg-max of its expansion over its
-  // interval [C - 2 sigma, C + 2 sigma] (relative to C and sigma), so that its
-  // value is exactly min-max normalised (eq. 22) right after a refresh and a
-  // smooth function of the parameters in between. A refresh costs ~1e3 exp()
+  // Term index = its w23 row, FnnShape::fnn5_row(i, j). Each term keeps the
+  // arg-min / arg-max of its expansion over its interval [C - 2 sigma,
+  // C + 2 sigma] (relative to C and sigma) in params().fnn5_anchor, so that
+  // its value is exactly min-max normalised (eq. 22) right after a refresh and
+  // a smooth function of the parameters in between. A refresh costs ~1e3 exp()
   // per term and allocates nothing; the learner refreshes one term per update.
   [[nodiscard]] int fnn5_term_count() const noexcept { return static_cast<int>(fnn5_.size()); }
+  /// Re-locates the anchors of `term` (all terms) and writes them into params().
   void refresh_fnn5_extrema(int term) noexcept;
   void refresh_fnn5_extrema() noexcept;
+  /// Re-locates only the terms whose anchors are NaN (not located).
+  void locate_unset_fnn5_anchors() noexcept;
   /// Term (i, j) with the current parameters and extrema (tests, tools).
   /// Input i must be an FNN5 input; a default (all-zero) term otherwise.
   [[nodiscard]] Fnn5Membership fnn5_membership(int i, int j) const noexcept;
@@ -120,7 +126,7 @@ class FnnNetwork {
   template <int kTerms>
   void memberships_and_rules_fixed() noexcept;
   void fire_nearest_rule() noexcept;
-  // FNN5 terms: copy centre, sigma and w23 of the term of w23 row `row` into its evaluator.
+  // FNN5 terms: copy centre, sigma, w23 and the anchors of the term of w23 row `row` into its evaluator.
   Fnn5Membership& fnn5_term(int row) noexcept;
 
   FnnShape shape_;
@@ -146,7 +152,7 @@ class FnnNetwork {
   Eigen::VectorXd gf_;           // dJ/df
   Eigen::VectorXd dp_;           // dJ/dp
   Eigen::MatrixXd dmu_;          // dJ/dmu
-  std::vector<Fnn5Membership> fnn5_;  // one evaluator per w23 row, synced from params_
+  std::vector<Fnn5Membership> fnn5_;  // one evaluator per w23 row, synced from params_ on use
   std::vector<unsigned char> fnn5_clamped_;  // forward() clamped the term of w23 row r to [0, 1]
   std::array<int, kMaxInputs> fnn5_input_{};  // input of the k-th FNN5 input (row / T -> input)
 };

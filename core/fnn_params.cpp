@@ -1,5 +1,8 @@
 #include "core/fnn_params.hpp"
 
+#include <cmath>
+#include <limits>
+
 #include "core/fnn5_membership.hpp"
 
 namespace cncfnn::core {
@@ -16,7 +19,18 @@ FnnParams::FnnParams(const FnnShape& shape)
     for (int k = 0; k < kFnn5Components; ++k) {
       w23.col(k).setConstant(gaussian.weights()[static_cast<std::size_t>(k)]);
     }
+    fnn5_anchor.setConstant(w23.rows(), 2, std::numeric_limits<double>::quiet_NaN());
   }
+}
+
+bool FnnParams::anchors_valid() const noexcept {
+  constexpr double kEdge = 2.0 + 1e-9;
+  for (Eigen::Index r = 0; r < fnn5_anchor.rows(); ++r) {
+    const double lo = fnn5_anchor(r, 0), hi = fnn5_anchor(r, 1);
+    if (std::isnan(lo) && std::isnan(hi)) continue;
+    if (!(std::abs(lo) <= kEdge) || !(std::abs(hi) <= kEdge)) return false;
+  }
+  return true;
 }
 
 bool FnnParams::all_finite() const noexcept {
@@ -40,8 +54,9 @@ bool FnnParams::matches(const FnnShape& shape) const noexcept {
          we.cols() == shape.rules() && wf.size() == shape.outputs &&
          (shape.any_fnn5()
               ? w23.rows() == static_cast<Eigen::Index>(shape.fnn5_inputs()) * shape.terms &&
-                    w23.cols() == kFnn5Components
-              : w23.size() == 0);
+                    w23.cols() == kFnn5Components && fnn5_anchor.rows() == w23.rows() &&
+                    fnn5_anchor.cols() == 2
+              : w23.size() == 0 && fnn5_anchor.size() == 0);
 }
 
 }  // namespace cncfnn::core

@@ -29,15 +29,29 @@ struct FnnParams {
   /// FnnParams(shape) fills every row with the fit of the plain Gaussian
   /// (core/fnn5_membership.hpp).
   Eigen::MatrixXd w23;
+  /// FNN5 terms only, one row per w23 row: the eq. (22) anchors x_lo, x_hi
+  /// (columns 0, 1) of the kNormalised form, value = (e(x) - e(x_lo)) /
+  /// (e(x_hi) - e(x_lo)), as (x - centre) / sigma (Fnn5Membership::anchor_lo).
+  /// Not trained and not part of a gradient: FnnNetwork re-locates them (one
+  /// term per learning update) and writes them here, so that a snapshot, a
+  /// checkpoint or a saved model carries the network exactly. NaN = "not
+  /// located": FnnParams(shape) fills NaN and FnnNetwork::set_params()
+  /// locates such rows. (w23.rows()) x 2, 0 x 0 without FNN5 inputs.
+  Eigen::MatrixXd fnn5_anchor;
 
   FnnParams() = default;
-  /// Zero-filled, sized for `shape`.
+  /// Zero-filled, sized for `shape` (w23: the Gaussian fit; fnn5_anchor: NaN).
   explicit FnnParams(const FnnShape& shape);
 
+  /// The trained parameters are finite (fnn5_anchor may be NaN: anchors_valid()).
   [[nodiscard]] bool all_finite() const noexcept;
-  /// Sets every entry to zero without reallocating.
+  /// Each fnn5_anchor row is either NaN, NaN (not located) or two finite
+  /// values in [-2, 2] (up to rounding: 1e-9), the term's interval.
+  [[nodiscard]] bool anchors_valid() const noexcept;
+  /// Sets every trained entry to zero without reallocating (a gradient's
+  /// reset; fnn5_anchor is no gradient and is left as it is).
   void set_zero() noexcept;
-  /// Same sizes as `shape` asks for (w23: rows for its FNN5 inputs only).
+  /// Same sizes as `shape` asks for (w23, fnn5_anchor: rows for its FNN5 inputs only).
   [[nodiscard]] bool matches(const FnnShape& shape) const noexcept;
 };
 

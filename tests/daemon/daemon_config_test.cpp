@@ -169,11 +169,12 @@ TEST(DaemonConfig, BadMembershipListNamesFileLineKeyValueAndTheAllowedSet) {
 }
 
 // The daemon's persistence path for an FNN5 model: learn (w23 moves), save as
-// model text, warm-start a controller built from the same config. The w23 rows
-// come back exactly, and the warm network equals the trained one once that has
-// re-located every term's extrema too (a loaded network does so at once; the
-// running one refreshes one term per learning step, docs/lee-teng.md).
-TEST(DaemonConfig, Fnn5ModelSavedAndWarmStartedKeepsTheTrainedComponentWeights) {
+// model text, warm-start a controller built from the same config. The file
+// carries the eq. (22) anchors (fnn5_anchor lines), so the warm network is the
+// running one bit for bit. Without those lines (a file of the older writer)
+// the loaded network locates every anchor afresh and differs from the running
+// one where a refresh moves a term to another extremum (docs/lee-teng.md).
+TEST(DaemonConfig, Fnn5ModelSavedAndWarmStartedIsTheRunningNetworkBitForBit) {
   const DaemonConfig c = load_daemon_config_from_string(
       replace_once(shipped_config(), "membership: gaussian", "membership: fnn5"), "cncfnnd.yaml");
   core::FnnFeedController a(c.controller.fnn);
@@ -185,26 +186,41 @@ TEST(DaemonConfig, Fnn5ModelSavedAndWarmStartedKeepsTheTrainedComponentWeights) 
   }
   const core::FnnModel saved = a.model();
   ASSERT_GT((saved.params.w23 - start).cwiseAbs().maxCoeff(), 0.0) << "w23 did not learn";
-  const core::FnnModel loaded = core::model_from_text(core::model_to_text(saved), "model.txt");
+  const std::string text = core::model_to_text(saved);
+  const core::FnnModel loaded = core::model_from_text(text, "model.txt");
   EXPECT_EQ(loaded.params.w23, saved.params.w23);
+  EXPECT_EQ(loaded.params.fnn5_anchor, saved.params.fnn5_anchor);
   core::FnnFeedController b(c.controller.fnn);
   b.load_model(loaded);
+  // The same text without its anchor lines (and its checksum recomputed).
+  std::string old_text;
+  for (std::size_t pos = 0; pos < text.size();) {
+    const std::size_t end = text.find('\n', pos) + 1;
+    const std::string line = text.substr(pos, end - pos);
+    if (line.rfind("fnn5_anchor ", 0) != 0 && line.rfind("crc32 ", 0) != 0) old_text += line;
+    pos = end;
+  }
+  char crc[32];
+  std::snprintf(crc, sizeof crc, "crc32 %08x\n", core::crc32(old_text));
+  old_text += crc;
+  core::FnnFeedController relocated(c.controller.fnn);
+  relocated.load_model(core::model_from_text(old_text, "old-model.txt"));
   core::FnnNetwork running = a.network();
-  core::FnnNetwork trained = a.network();
-  trained.refresh_fnn5_extrema();
   core::FnnNetwork warm = b.network();
-  double worst = 0.0, stale = 0.0;
+  core::FnnNetwork fresh = relocated.network();
+  double worst = 0.0, moved = 0.0;
   for (double e = -6.0; e <= 6.0; e += 0.25) {
     for (double ec = -6.0; ec <= 6.0; ec += 0.25) {
       const Eigen::Vector2d x(e, ec);
-      const double t = trained.forward(x)(0);
-      worst = std::max(worst, std::abs(t - warm.forward(x)(0)));
-      stale = std::max(stale, std::abs(t - running.forward(x)(0)));
+      const double r = running.forward(x)(0);
+      worst = std::max(worst, std::abs(r - warm.forward(x)(0)));
+      moved = std::max(moved, std::abs(r - fresh.forward(x)(0)));
     }
   }
-  std::printf("FNN5 warm start: largest output difference %.3g (universe units); running network "
-              "before its pending extrema refreshes: %.3g\n", worst, stale);
-  EXPECT_LT(worst, 1e-6) << "network outputs (universe units) differ after the round trip";
+  std::printf("FNN5 warm start after 3000 steps: largest output difference %.3g (universe units); "
+              "loaded without the anchors (anchors re-located): %.3g\n", worst, moved);
+  EXPECT_EQ(worst, 0.0) << "the warm network is not the running one";
+  EXPECT_GT(moved, 0.0) << "test no longer shows what the anchors are for";
 }
 
 TEST(DaemonConfig, PiGainsFromAPlantModelAndMarginsInsteadOfFixedGains) {
