@@ -171,8 +171,10 @@ LearnResult CombinedLearner::ebp_step(FnnNetwork& network,
   std::swap(candidate_, network.mutable_params());
   if (network.fnn5_term_count() > 0 && eta_w > 0.0) {
     // Keep eq. (22) current: the moved weights may have moved a term's extrema.
-    network.refresh_fnn5_extrema(next_fnn5_term_);
-    next_fnn5_term_ = (next_fnn5_term_ + 1) % network.fnn5_term_count();
+    const int count = network.fnn5_term_count();
+    const int term = state_.fnn5_next_term > 0 ? state_.fnn5_next_term % count : 0;
+    network.refresh_fnn5_extrema(term);
+    state_.fnn5_next_term = (term + 1) % count;
   }
   r.bound = bound;
   r.updated = true;

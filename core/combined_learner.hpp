@@ -47,6 +47,10 @@ struct LearnerState {
   LearningPhase phase = LearningPhase::kEbp;
   double cost_filtered = 0.0;
   std::uint64_t updates = 0;
+  /// FNN5: the term whose eq. (22) anchors the next EBP update re-locates
+  /// (round robin over FnnNetwork::refresh_fnn5_extrema(term)); kept so that a
+  /// reloaded controller goes on learning exactly as the running one would.
+  int fnn5_next_term = 0;
 };
 
 class CombinedLearner {
@@ -96,7 +100,6 @@ class CombinedLearner {
   Eigen::VectorXd seed_;
   Eigen::VectorXd phi_;
   Eigen::VectorXd delta_;
-  int next_fnn5_term_ = 0;  // round robin of FnnNetwork::refresh_fnn5_extrema(term)
 };
 
 }  // namespace cncfnn::core

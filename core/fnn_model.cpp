@@ -1,5 +1,6 @@
 #include "core/fnn_model.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -13,6 +14,11 @@ void FnnModel::validate() const {
   if (!params.all_finite()) throw std::invalid_argument("model parameters are not all finite");
   if (!params.anchors_valid()) {
     throw std::invalid_argument("model has an FNN5 anchor outside [-2, 2] or only one of a term's two");
+  }
+  const long fnn5_terms = static_cast<long>(params.w23.rows());
+  if (learner.fnn5_next_term < 0 || learner.fnn5_next_term >= std::max(1L, fnn5_terms)) {
+    throw std::invalid_argument("model learner's next FNN5 term " + std::to_string(learner.fnn5_next_term) +
+                                " is not one of its " + std::to_string(fnn5_terms) + " FNN5 terms");
   }
   if ((params.sigma.array() <= 0.0).any()) throw std::invalid_argument("model has a width <= 0");
   if (we_initial.rows() != shape.outputs || we_initial.cols() != shape.rules()) {

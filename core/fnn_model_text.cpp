@@ -110,6 +110,7 @@ class Parser {
   }
 
   [[nodiscard]] std::string_view word(std::size_t i) const { return words_.at(i); }
+  [[nodiscard]] std::size_t word_count() const { return words_.size(); }
   [[nodiscard]] std::size_t line_start() const { return line_start_; }
   [[nodiscard]] bool at_end() const { return pos_ >= text_.size(); }
 
@@ -255,7 +256,9 @@ std::string model_to_text(const FnnModel& m) {
   }
   s.append("learner ").append(phase_name(m.learner.phase));
   put(s, m.learner.cost_filtered);
-  s.append(" ").append(std::to_string(m.learner.updates)).append("\n");
+  s.append(" ").append(std::to_string(m.learner.updates));
+  if (m.shape.any_fnn5()) s.append(" ").append(std::to_string(m.learner.fnn5_next_term));
+  s += "\n";
   for (std::size_t k = 0; k < m.covariance.size(); ++k) {
     for (Eigen::Index r = 0; r < m.covariance[k].rows(); ++r) {
       s.append("covariance ").append(std::to_string(k)).append(" ").append(std::to_string(r));
@@ -337,7 +340,12 @@ FnnModel model_from_text(std::string_view text, std::string_view source) {
     p.read_row(m.we_initial.row(k), 2);
   }
   p.expect_line("learner");
-  p.expect_count(4);
+  const long fnn5_terms = static_cast<long>(m.params.w23.rows());
+  if (m.shape.any_fnn5() && p.word_count() == 5) {
+    m.learner.fnn5_next_term = static_cast<int>(p.integer(4, 0, fnn5_terms - 1));
+  } else {
+    p.expect_count(4);  // the next FNN5 term is optional (absent: 0)
+  }
   m.learner.phase = phase_from(p.word(1), p);
   m.learner.cost_filtered = p.number(2);
   m.learner.updates = static_cast<std::uint64_t>(p.integer(3, 0, 0x7fffffffffffffffL));

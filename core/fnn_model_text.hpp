@@ -23,7 +23,10 @@
 //   wf <m values>
 //   we <k> <S values>                one line per output
 //   we_initial <k> <S values>        one line per output
-//   learner <phase> <cost_filtered> <updates>
+//   learner <phase> <cost_filtered> <updates> [<fnn5_next_term>]
+//                                    the last only with FNN5 inputs, optional:
+//                                    the term the next EBP update re-locates
+//                                    (LearnerState::fnn5_next_term; absent: 0)
 //   covariance <k> <row> <S values>  S lines per output (absent: Q_0)
 //   crc32 <8 hex digits>             CRC-32 (IEEE) of every byte before this line
 //
@@ -31,10 +34,11 @@
 // line carries one membership word for every input ("... min fnn5"); with
 // every input FNN5 its w23 rows are the same as version 2's.
 //
-// The anchor lines came after version 2 was first written, without a version
-// bump: they are optional, a version-2 file without them reads as before, and
-// no version-2 file had left the project then (the only reader that rejects
-// them is a development build of the same day).
+// The anchor lines and the learner's fnn5_next_term came after version 2 was
+// first written, without a version bump: both are optional, a version-2 file
+// without them reads as before, Gaussian models' files are unchanged, and no
+// version-2 file had left the project then (the only reader that rejects them
+// is a development build of the same day).
 //
 // Doubles are written with 17 significant digits, so a round trip is exact.
 // Parsing checks everything and reports "SOURCE:LINE: problem".

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <gmock/gmock.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -35,8 +36,8 @@ class ModelStore : public ::testing::Test {
   void TearDown() override { fs::remove_all(dir_); }
 
   /// A model with learned parameters and covariance, not just the defaults.
-  static core::FnnModel learned_model() {
-    core::FnnFeedController ctl(core::FnnFeedControllerConfig{});
+  static core::FnnModel learned_model(const core::FnnFeedControllerConfig& config = {}) {
+    core::FnnFeedController ctl(config);
     double ov = 100, f = 0;
     for (int k = 0; k < 400; ++k) {
       f += 0.2 * (7.5 * ov * (k < 200 ? 1.0 : 1.3) - f);
@@ -124,6 +125,112 @@ TEST_F(ModelStore, MixedModelRoundTripIsExactWithOneKindPerInput) {
   EXPECT_EQ(core::membership_list(back.shape), "gaussian,fnn5");
   EXPECT_EQ(back.params.w23, m.params.w23);
   EXPECT_EQ(core::model_to_text(back), text);  // byte-identical re-save
+  EXPECT_THAT(text, ::testing::Not(HasSubstr("fnn5_anchor")));  // a default model: not located yet
+  // A learned controller's model carries the anchors of ec's seven terms.
+  const core::FnnModel learned = learned_model(c);
+  ASSERT_TRUE(learned.params.fnn5_anchor.allFinite());
+  save_model_atomic(p, learned);
+  const std::string learned_text = read(p);
+  EXPECT_THAT(learned_text, HasSubstr("\nw23 6 "));
+  EXPECT_THAT(learned_text, HasSubstr("\nfnn5_anchor 0 "));
+  EXPECT_THAT(learned_text, HasSubstr("\nfnn5_anchor 6 "));
+  EXPECT_THAT(learned_text, ::testing::Not(HasSubstr("\nfnn5_anchor 7 ")));
+  const core::FnnModel learned_back = load_model(p);
+  EXPECT_EQ(learned_back.params.fnn5_anchor, learned.params.fnn5_anchor);
+  EXPECT_EQ(learned_back.params.w23, learned.params.w23);
+  EXPECT_EQ(learned_back.learner.fnn5_next_term, learned.learner.fnn5_next_term);
+  EXPECT_EQ(core::model_to_text(learned_back), learned_text);
+}
+
+/// `text` without its lines that start with `key` and with its checksum
+/// recomputed: a file as a writer without those lines would have made it.
+std::string without_lines(const std::string& text, const std::string& key) {
+  std::string out;
+  for (std::size_t pos = 0; pos < text.size();) {
+    const std::size_t end = text.find('\n', pos) + 1;
+    const std::string line = text.substr(pos, end - pos);
+    if (line.rfind(key, 0) != 0 && line.rfind("crc32 ", 0) != 0) out += line;
+    pos = end;
+  }
+  std::array<char, 16> hex{};
+  std::snprintf(hex.data(), hex.size(), "%08x", core::crc32(out));
+  return out + "crc32 " + hex.data() + "\n";
+}
+
+// A version 2 file of the writer before the anchors (no fnn5_anchor lines, a
+// learner line of three values) loads; the controller then locates the
+// anchors as it did for every file before, and the re-save carries them.
+TEST_F(ModelStore, Version2FilesWithoutAnchorLinesLoadAndTheAnchorsAreLocated) {
+  core::FnnFeedControllerConfig c;
+  c.membership = core::MembershipKind::kFnn5;
+  const core::FnnModel learned = learned_model(c);
+  std::string text = without_lines(core::model_to_text(learned), "fnn5_anchor ");
+  const std::string learner = "\nlearner ";
+  const std::size_t at = text.find(learner);
+  const std::size_t end = text.find('\n', at + 1);
+  text.erase(text.rfind(' ', end), end - text.rfind(' ', end));  // drop fnn5_next_term
+  text = without_lines(text, "fnn5_anchor ");                       // checksum again
+  ASSERT_THAT(text, ::testing::Not(HasSubstr("fnn5_anchor")));
+  const fs::path p = dir_ / "v2-old.model";
+  write(p, text);
+  const core::FnnModel back = load_model(p);
+  EXPECT_EQ(back.params.w23, learned.params.w23);
+  EXPECT_TRUE(back.params.fnn5_anchor.array().isNaN().all()) << "not located: NaN";
+  EXPECT_EQ(back.learner.fnn5_next_term, 0);
+  EXPECT_EQ(back.learner.updates, learned.learner.updates);
+  core::FnnFeedController ctl(c);
+  ctl.load_model(back);
+  const Eigen::MatrixXd& located = ctl.network().params().fnn5_anchor;
+  ASSERT_TRUE(located.allFinite());
+  core::FnnNetwork refreshed = ctl.network();
+  refreshed.refresh_fnn5_extrema();
+  EXPECT_EQ(located, refreshed.params().fnn5_anchor);  // every term located at load
+  EXPECT_THAT(core::model_to_text(ctl.model()), HasSubstr("\nfnn5_anchor 13 "));
+}
+
+TEST_F(ModelStore, BadAnchorLinesAreRejectedWithTheirLineValueAndAllowedRange) {
+  core::FnnFeedControllerConfig c;
+  c.membership = core::InputMemberships::per_input({core::MembershipKind::kGaussian, core::MembershipKind::kFnn5});
+  const std::string good = core::model_to_text(learned_model(c));
+  auto line_of = [&good](const std::string& key) {
+    const auto pos = good.find("\n" + key);
+    return std::to_string(2 + std::count(good.begin(), good.begin() + static_cast<long>(pos), '\n'));
+  };
+  auto with_line = [&good](const std::string& key, const std::string& replacement) {
+    std::string t = good;
+    const auto start = t.find("\n" + key) + 1;
+    t.replace(start, t.find('\n', start) - start, replacement);
+    return t;
+  };
+  const std::string l0 = line_of("fnn5_anchor 0 "), l3 = line_of("fnn5_anchor 3 ");
+  expect_load_error(with_line("fnn5_anchor 0 ", "fnn5_anchor 0 nan 0.5"),
+                    ":" + l0 + ": fnn5_anchor 0 x_lo = nan: must be finite and in [-2, 2]");
+  expect_load_error(with_line("fnn5_anchor 3 ", "fnn5_anchor 3 -0.5 2.5"),
+                    ":" + l3 + ": fnn5_anchor 3 x_hi = 2.5: must be finite and in [-2, 2]");
+  expect_load_error(with_line("fnn5_anchor 3 ", "fnn5_anchor 3 -0.5 inf"), ":" + l3 + ": fnn5_anchor 3 x_hi = inf");
+  expect_load_error(with_line("fnn5_anchor 3 ", "fnn5_anchor 3 x 0.5"), ":" + l3 + ": 'x' is not a number");
+  expect_load_error(with_line("fnn5_anchor 3 ", "fnn5_anchor 3 0.5"), ":" + l3 + ": 'fnn5_anchor' has 2 values, expected 3");
+  expect_load_error(with_line("fnn5_anchor 3 ", "fnn5_anchor 4 0.5 0.5"),
+                    ":" + l3 + ": fnn5_anchor value 4 must be in [3, 3]");
+  // All rows or none: a missing last row.
+  expect_load_error(with_line("fnn5_anchor 6 ", "wf 3"), ":" + line_of("fnn5_anchor 6 ") +
+                                                            ": expected 'fnn5_anchor', found 'wf'");
+  // The round robin's term must be one of the model's FNN5 terms.
+  const std::string learner = line_of("learner ");
+  std::string bad_term = good;
+  {
+    const auto start = bad_term.find("\nlearner ") + 1;
+    const auto end = bad_term.find('\n', start);
+    bad_term.replace(bad_term.rfind(' ', end) + 1, end - bad_term.rfind(' ', end) - 1, "7");
+  }
+  expect_load_error(bad_term, ":" + learner + ": learner value 7 must be in [0, 6]");
+  // No anchors in a model without FNN5 inputs.
+  const std::string gaussian = core::model_to_text(learned_model());
+  std::string stray = gaussian;
+  const auto wf = stray.find("\nwf ") + 1;
+  stray.insert(wf, "fnn5_anchor 0 0 1\n");
+  const std::string wf_line = std::to_string(1 + std::count(stray.begin(), stray.begin() + static_cast<long>(wf), '\n'));
+  expect_load_error(stray, ":" + wf_line + ": 'fnn5_anchor' in a model without FNN5 inputs");
 }
 
 // A version 1 file as the version 1 writer made it: one membership word for
@@ -153,7 +260,14 @@ TEST_F(ModelStore, Version1FilesStillLoadWithTheirOneKindForEveryInput) {
     EXPECT_EQ(back.shape, m.shape) << core::membership_list(back.shape);
     EXPECT_EQ(back.params.w23, m.params.w23);  // v1's rows i T + j are v2's rows when every input is FNN5
     EXPECT_EQ(back.params.we, m.params.we);
+    EXPECT_TRUE(back.params.fnn5_anchor.array().isNaN().all()) << "v1 has no anchors: located at load";
     EXPECT_THAT(core::model_to_text(back), HasSubstr("cncfnn-model 2\n"));  // re-saved as version 2
+    if (kind == core::MembershipKind::kFnn5) {
+      core::FnnFeedController ctl(c);
+      ctl.load_model(back);
+      EXPECT_TRUE(ctl.network().params().fnn5_anchor.allFinite()) << "anchors located at load";
+      EXPECT_EQ(ctl.network().params().w23, m.params.w23);
+    }
   }
 }
 

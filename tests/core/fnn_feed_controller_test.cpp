@@ -2,12 +2,15 @@
 // lagged plant (the realistic milling loop is tested in tests/sim/).
 #include "core/fnn_feed_controller.hpp"
 
+#include "core/fnn_model_text.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <deque>
 #include <limits>
 #include <string>
+#include <vector>
 
 namespace cncfnn::core {
 namespace {
@@ -204,20 +207,96 @@ TEST(FnnFeedController, RestoreCheckpointReturnsToTheLastGoodModel) {
   EXPECT_EQ(ctl.learner().state().phase, LearningPhase::kEbp);
 }
 
-TEST(FnnFeedController, RestoreCheckpointReturnsFnn5ComponentWeightsToo) {
-  FnnFeedControllerConfig c;
-  c.membership = MembershipKind::kFnn5;
-  FnnFeedController ctl(c);
-  ctl.checkpoint();
-  const FnnParams good = ctl.network().params();
-  for (int k = 0; k < 200; ++k) {
-    FeedControlInput in{750.0 + 200.0 * std::sin(0.1 * k), 750.0, 100.0, 0.008, true};
-    (void)ctl.step(in);
+/// The FNN5 configurations: every input FNN5, and Gaussian e with FNN5 ec.
+std::vector<FnnFeedControllerConfig> fnn5_configs() {
+  FnnFeedControllerConfig all;
+  all.membership = MembershipKind::kFnn5;
+  FnnFeedControllerConfig mixed;
+  mixed.membership = InputMemberships::per_input({MembershipKind::kGaussian, MembershipKind::kFnn5});
+  return {all, mixed};
+}
+
+/// The daemon-config test's loop: a first-order force with a 30 % load step
+/// every 500 steps, so EBP keeps moving w23 and the anchors.
+struct StepLoad {
+  double force_n = 0.0;
+  double override_pct = 100.0;
+  int k = 0;
+  void run(FnnFeedController& ctl, int steps) {
+    for (int end = k + steps; k < end; ++k) {
+      force_n += 0.3 * (7.5 * override_pct * (k % 1000 < 500 ? 1.0 : 1.3) - force_n);
+      override_pct = ctl.step({force_n, 750.0, override_pct, 0.008, true}).override_pct;
+    }
   }
-  ASSERT_NE(ctl.network().params().w23, good.w23) << "w23 did not learn";
-  ctl.restore_checkpoint();
-  EXPECT_EQ(ctl.network().params().w23, good.w23);
-  EXPECT_EQ(ctl.network().params().centre, good.centre);
+};
+
+/// Largest |a - b| of the two networks' outputs on a grid over the universe
+/// (and a little beyond: the shoulders).
+double largest_output_difference(FnnNetwork a, FnnNetwork b) {
+  double worst = 0.0;
+  for (double e = -6.5; e <= 6.5; e += 0.125) {
+    for (double ec = -6.5; ec <= 6.5; ec += 0.125) {
+      const Eigen::Vector2d x(e, ec);
+      worst = std::max(worst, std::abs(a.forward(x)(0) - b.forward(x)(0)));
+    }
+  }
+  return worst;
+}
+
+TEST(FnnFeedController, RestoreCheckpointGivesBackTheCheckpointedFnn5NetworkBitForBit) {
+  for (const FnnFeedControllerConfig& c : fnn5_configs()) {
+    SCOPED_TRACE(membership_list(c.default_model().shape));
+    FnnFeedController ctl(c);
+    StepLoad loop;
+    loop.run(ctl, 700);
+    ctl.checkpoint();
+    const FnnNetwork good = ctl.network();
+    loop.run(ctl, 700);
+    ASSERT_NE(ctl.network().params().w23, good.params().w23) << "w23 did not learn";
+    ASSERT_NE(ctl.network().params().fnn5_anchor, good.params().fnn5_anchor) << "no anchor moved";
+    ASSERT_GT(largest_output_difference(ctl.network(), good), 0.0);
+    ctl.restore_checkpoint();
+    EXPECT_EQ(ctl.network().params().w23, good.params().w23);
+    EXPECT_EQ(ctl.network().params().fnn5_anchor, good.params().fnn5_anchor);
+    EXPECT_EQ(ctl.network().params().centre, good.params().centre);
+    EXPECT_EQ(ctl.network().params().sigma, good.params().sigma);
+    EXPECT_EQ(ctl.network().params().we, good.params().we);
+    EXPECT_EQ(largest_output_difference(ctl.network(), good), 0.0);
+  }
+}
+
+// A restart must not change an FNN5 controller: the model text carries the
+// eq. (22) anchors and the refresh round robin, so the reloaded controller is
+// the running one and, fed the same forces, keeps learning the same way.
+TEST(FnnFeedController, Fnn5ControllerSavedAndReloadedIsTheRunningOneAndLearnsOnIdentically) {
+  for (const FnnFeedControllerConfig& c : fnn5_configs()) {
+    SCOPED_TRACE(membership_list(c.default_model().shape));
+    FnnFeedController a(c);
+    StepLoad loop_a;
+    loop_a.run(a, 1500);
+    const FnnModel saved = a.model();
+    ASSERT_GT(saved.learner.updates, 0u);
+    FnnFeedController b(c);
+    b.load_model(model_from_text(model_to_text(saved), "model.txt"));
+    EXPECT_EQ(b.network().params().fnn5_anchor, a.network().params().fnn5_anchor);
+    EXPECT_EQ(b.learner().state().fnn5_next_term, a.learner().state().fnn5_next_term);
+    EXPECT_EQ(largest_output_difference(a.network(), b.network()), 0.0);
+    // Both go on from the same loop state (a restart empties the credit history).
+    a.reset(loop_a.override_pct);
+    b.reset(loop_a.override_pct);
+    StepLoad loop_b = loop_a;
+    int first_difference = -1;
+    for (int k = 0; k < 1500 && first_difference < 0; ++k) {
+      loop_a.run(a, 1);
+      loop_b.run(b, 1);
+      if (loop_a.override_pct != loop_b.override_pct) first_difference = k;
+    }
+    EXPECT_EQ(first_difference, -1) << "the reloaded controller's override differs from step " << first_difference;
+    EXPECT_GT(a.learner().state().updates, saved.learner.updates) << "did not learn after the reload";
+    EXPECT_EQ(b.network().params().w23, a.network().params().w23);
+    EXPECT_EQ(b.network().params().fnn5_anchor, a.network().params().fnn5_anchor);
+    EXPECT_EQ(largest_output_difference(a.network(), b.network()), 0.0);
+  }
 }
 
 TEST(FnnFeedController, WarmStartLoadsALearnedModel) {

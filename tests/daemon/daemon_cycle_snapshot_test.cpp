@@ -1,9 +1,14 @@
 // The model snapshot the real-time cycle hands to the service thread (for
 // LCM and the periodic save) carries every learned parameter: a save must
-// never lose learned data. An FNN5 controller learns w23 too.
+// never lose learned data. An FNN5 controller learns w23 too, and its eq. (22)
+// anchors must come along, or a restart changes the controller.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "core/fnn_feed_controller.hpp"
+#include "core/fnn_model_text.hpp"
 #include "daemon/daemon_config.hpp"
 #include "daemon/daemon_cycle.hpp"
 #include "daemon/model_mailbox.hpp"
@@ -62,6 +67,25 @@ TEST(DaemonCycleSnapshot, CarriesEveryLearnedParameterOfAnFnn5Model) {
   EXPECT_EQ(s->params.we, now.we);
   EXPECT_EQ(s->params.wf, now.wf);
   EXPECT_EQ(s->params.w23, now.w23);
+  EXPECT_EQ(s->params.fnn5_anchor, now.fnn5_anchor);
+  EXPECT_EQ(s->learner.fnn5_next_term, fnn.learner().state().fnn5_next_term);
+
+  // Snapshot -> periodic save -> restart, as daemon_app.cpp does it: the
+  // restarted controller is the running one bit for bit.
+  const core::FnnModel saved{initial.shape, s->params, initial.we_initial, s->learner, {s->covariance}};
+  core::FnnFeedController restarted(cfg.controller.fnn);
+  restarted.load_model(core::model_from_text(core::model_to_text(saved), "model.txt"));
+  core::FnnNetwork running = fnn.network();
+  core::FnnNetwork warm = restarted.network();
+  double worst = 0.0;
+  for (double e = -6.5; e <= 6.5; e += 0.125) {
+    for (double ec = -6.5; ec <= 6.5; ec += 0.125) {
+      const Eigen::Vector2d x(e, ec);
+      worst = std::max(worst, std::abs(running.forward(x)(0) - warm.forward(x)(0)));
+    }
+  }
+  EXPECT_EQ(worst, 0.0) << "the restarted network differs from the running one";
+  EXPECT_EQ(restarted.learner().state().fnn5_next_term, fnn.learner().state().fnn5_next_term);
 }
 
 }  // namespace
