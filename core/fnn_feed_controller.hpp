@@ -88,6 +88,9 @@ class FnnFeedController final : public FeedController {
 
   /// Warm start. Throws std::invalid_argument if the model does not fit
   /// (2 inputs, 1 output, same rule count); the controller is unchanged then.
+  /// FNN5: keeps the model's eq. (22) anchors and refresh position, so a
+  /// model() of a running controller loads as that controller bit for bit
+  /// (a model without anchors has them located here).
   void load_model(const FnnModel& model);
   /// Snapshot of the current model (allocates: not for the real-time path).
   [[nodiscard]] FnnModel model() const;
@@ -95,6 +98,7 @@ class FnnFeedController final : public FeedController {
   /// Remember the current parameters as the last good model (no allocation).
   void checkpoint() noexcept;
   /// Back to the last checkpoint, learner restarted in EBP (no allocation).
+  /// The network is the checkpointed one bit for bit (FNN5 anchors included).
   void restore_checkpoint() noexcept;
 
   [[nodiscard]] const FnnNetwork& network() const noexcept { return network_; }
