@@ -93,7 +93,8 @@ TEST(NoAllocation, Fnn5AndMixedForwardLearningStepsAndExtremaRefreshAllocateNoth
   }
 }
 
-TEST(NoAllocation, FeedControllerWithFnn5OrMixedTermsStepsWithoutAllocating) {
+// Checkpoint and restore copy the FNN5 anchors too (FnnParams::fnn5_anchor).
+TEST(NoAllocation, FeedControllerWithFnn5OrMixedTermsStepsCheckpointsAndRestoresWithoutAllocating) {
   for (const InputMemberships kind :
        {InputMemberships(MembershipKind::kFnn5),
         InputMemberships::per_input({MembershipKind::kGaussian, MembershipKind::kFnn5})}) {
@@ -106,6 +107,8 @@ TEST(NoAllocation, FeedControllerWithFnn5OrMixedTermsStepsWithoutAllocating) {
       force += 0.3 * (7.5 * ov * (k % 5000 < 2500 ? 1.0 : 1.4) - force);
       FeedControlInput in{force, 750.0, ov, 0.008, true};
       ov = ctl.step(in).override_pct;
+      if (k % 1000 == 0) ctl.checkpoint();
+      if (k % 7000 == 6999) ctl.restore_checkpoint();
     }
     EXPECT_EQ(test::disarm_allocation_counter(), 0u) << membership_list(ctl.network().shape());
   }
