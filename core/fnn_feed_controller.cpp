@@ -189,27 +189,14 @@ FnnModel FnnFeedController::model() const {
 }
 
 void FnnFeedController::checkpoint() noexcept {
-  const FnnParams& p = network_.params();
-  good_params_.wa = p.wa;
-  good_params_.centre = p.centre;
-  good_params_.sigma = p.sigma;
-  good_params_.we = p.we;
-  good_params_.wf = p.wf;
-  good_params_.w23 = p.w23;  // same size since construction: no allocation
-  good_params_.fnn5_anchor = p.fnn5_anchor;  // FNN5: the network is restored exactly
+  // Every member at once, so no parameter can be left out (FNN5: w23 and the
+  // eq. 22 anchors, so a restore is the checkpointed network bit for bit).
+  // Same sizes since construction: Eigen copies without allocating.
+  good_params_ = network_.params();
 }
 
 void FnnFeedController::restore_checkpoint() noexcept {
-  FnnParams& p = network_.mutable_params();
-  p.wa = good_params_.wa;
-  p.centre = good_params_.centre;
-  p.sigma = good_params_.sigma;
-  p.we = good_params_.we;
-  p.wf = good_params_.wf;
-  p.w23 = good_params_.w23;
-  // FNN5: the checkpointed anchors, so the restored network is the checkpointed
-  // one bit for bit (no re-location: that could move a term to another extremum).
-  p.fnn5_anchor = good_params_.fnn5_anchor;
+  network_.mutable_params() = good_params_;  // no re-location of FNN5 anchors: it could change the network
   learner_.reset();
   have_last_force_ = false;
   have_command_ = false;
