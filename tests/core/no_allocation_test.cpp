@@ -12,6 +12,32 @@
 namespace cncfnn::core {
 namespace {
 
+// `steps` forward passes with EBP, SN and phase-switching updates in turn on a
+// sin fit; a full FNN5 extrema refresh every `refresh_every` steps (0: none).
+// Returns the allocations counted over them.
+std::uint64_t count_learning_allocations(FnnNetwork& net, CombinedLearner& learner, int steps, unsigned seed,
+                                         int refresh_every = 0) {
+  const int n = net.shape().inputs;
+  Eigen::VectorXd x(n), e(1);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-7.0, 7.0);
+  test::arm_allocation_counter();
+  for (int k = 0; k < steps; ++k) {
+    for (int i = 0; i < n; ++i) x(i) = u(rng);
+    const double o = net.forward(x)(0);
+    e(0) = std::sin(x(0)) - o;
+    if (k % 3 == 0) {
+      learner.ebp_step(net, e);
+    } else if (k % 3 == 1) {
+      learner.sn_step(net, e);
+    } else {
+      learner.learn(net, e);
+    }
+    if (refresh_every > 0 && k % refresh_every == 0) net.refresh_fnn5_extrema();
+  }
+  return test::disarm_allocation_counter();
+}
+
 TEST(NoAllocation, CounterSeesAnAllocation) {
   test::arm_allocation_counter();
   auto* v = new std::vector<double>(100);
@@ -32,24 +58,7 @@ TEST(NoAllocation, ForwardEbpAndSnStepsAllocateNothingOver100kSteps) {
       FnnNetwork net(s, default_params(s, std::vector<double>(static_cast<std::size_t>(n), 1.0),
                                        std::vector<double>{1.0}));
       CombinedLearner learner(net, CombinedLearningConfig{});
-      Eigen::VectorXd x(n), e(1);
-      std::mt19937 rng(1);
-      std::uniform_real_distribution<double> u(-7.0, 7.0);
-      const int steps = n == 2 ? 100000 : 20000;
-      test::arm_allocation_counter();
-      for (int k = 0; k < steps; ++k) {
-        for (int i = 0; i < n; ++i) x(i) = u(rng);
-        const double o = net.forward(x)(0);
-        e(0) = std::sin(x(0)) - o;
-        if (k % 3 == 0) {
-          learner.ebp_step(net, e);
-        } else if (k % 3 == 1) {
-          learner.sn_step(net, e);
-        } else {
-          learner.learn(net, e);
-        }
-      }
-      EXPECT_EQ(test::disarm_allocation_counter(), 0u) << "inputs " << n;
+      EXPECT_EQ(count_learning_allocations(net, learner, n == 2 ? 100000 : 20000, 1), 0u) << "inputs " << n;
     }
   }
 }
@@ -68,26 +77,9 @@ TEST(NoAllocation, Fnn5AndMixedForwardLearningStepsAndExtremaRefreshAllocateNoth
       s.membership = kind;
       FnnNetwork net(s, default_params(s, std::vector<double>{1.0, 1.0}, std::vector<double>{1.0}));
       CombinedLearner learner(net, CombinedLearningConfig{});
-      Eigen::VectorXd x(2), e(1);
-      std::mt19937 rng(2);
-      std::uniform_real_distribution<double> u(-7.0, 7.0);
       const Eigen::MatrixXd start = net.params().w23;
-      test::arm_allocation_counter();
-      for (int k = 0; k < 20000; ++k) {
-        for (int i = 0; i < 2; ++i) x(i) = u(rng);
-        const double o = net.forward(x)(0);
-        e(0) = std::sin(x(0)) - o;
-        if (k % 3 == 0) {
-          learner.ebp_step(net, e);
-        } else if (k % 3 == 1) {
-          learner.sn_step(net, e);
-        } else {
-          learner.learn(net, e);
-        }
-        if (k % 5000 == 0) net.refresh_fnn5_extrema();
-      }
-      EXPECT_EQ(test::disarm_allocation_counter(), 0u) << "t-norm " << to_string(tn) << ", "
-                                                       << membership_list(s);
+      EXPECT_EQ(count_learning_allocations(net, learner, 20000, 2, 5000), 0u)
+          << "t-norm " << to_string(tn) << ", " << membership_list(s);
       EXPECT_NE(net.params().w23, start);  // the w23 path really ran
     }
   }
