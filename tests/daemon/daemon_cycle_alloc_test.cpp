@@ -15,6 +15,7 @@
 #include "hal/backend_factory.hpp"
 #include "sim/scenario.hpp"
 #include "tests/daemon/alloc_lock_counter.hpp"
+#include "tests/daemon/emulated_cycle_rig.hpp"
 #include "tests/daemon/rt_counted_run.hpp"
 
 namespace cncfnn::daemon {
@@ -43,18 +44,12 @@ class DaemonCycleAllocation : public ::testing::TestWithParam<core::MembershipKi
 TEST_P(DaemonCycleAllocation, FullCycleWithLearningAllocatesNothingAndTakesNoLockOver1e5Cycles) {
   DaemonConfig cfg = load_daemon_config(std::string(CNCFNN_SOURCE_DIR) + "/config/cncfnnd.yaml");
   cfg.controller.fnn.membership = GetParam();  // FNN5: w23 learning, extrema refresh, bigger snapshots
-  hal::BackendConfig b;
-  b.machine.machine = sim::default_scenario().machine;
-  b.machine.restart_pause_s = 0.2;
-  hal::Backends hw = hal::make_backends(b);
-  core::FnnFeedController fnn(cfg.controller.fnn);
-  const core::FnnModel m = fnn.model();
-  ModelMailbox mailbox(ModelSnapshot{m.params, m.learner, m.covariance.at(0), 0});
-  SpscChannel<TelemetryRecord> telemetry(8192);
-  SpscChannel<EventRecord> events(1024);
-  DaemonCycle cycle(cfg, CycleWiring{*hw.force, *hw.cnc, fnn, &fnn, telemetry, events, &mailbox});
-  hw.force->activate();
-  hw.cnc->activate();
+  test::EmulatedCycleRig rig(cfg, 0.2);  // a short pause between programs: several runs in 100 s
+  hal::Backends& hw = rig.hw;
+  ModelMailbox& mailbox = rig.mailbox;
+  SpscChannel<TelemetryRecord>& telemetry = rig.telemetry;
+  SpscChannel<EventRecord>& events = rig.events;
+  DaemonCycle& cycle = rig.cycle;
 
   std::atomic<bool> stop{false};
   std::uint64_t records = 0;

@@ -10,28 +10,20 @@
 #include "core/fnn_feed_controller.hpp"
 #include "core/fnn_model_text.hpp"
 #include "daemon/daemon_config.hpp"
-#include "daemon/daemon_cycle.hpp"
-#include "daemon/model_mailbox.hpp"
-#include "hal/backend_factory.hpp"
-#include "sim/scenario.hpp"
+#include "tests/daemon/emulated_cycle_rig.hpp"
 
 namespace cncfnn::daemon {
 namespace {
 
+using test::EmulatedCycleRig;
+
 TEST(DaemonCycleSnapshot, CarriesEveryLearnedParameterOfAnFnn5Model) {
   DaemonConfig cfg = load_daemon_config(std::string(CNCFNN_SOURCE_DIR) + "/config/cncfnnd.yaml");
   cfg.controller.fnn.membership = core::MembershipKind::kFnn5;
-  hal::BackendConfig b;
-  b.machine.machine = sim::default_scenario().machine;
-  hal::Backends hw = hal::make_backends(b);
-  core::FnnFeedController fnn(cfg.controller.fnn);
+  EmulatedCycleRig rig(cfg);
+  core::FnnFeedController& fnn = rig.fnn;
+  ModelMailbox& mailbox = rig.mailbox;
   const core::FnnModel initial = fnn.model();
-  ModelMailbox mailbox(ModelSnapshot{initial.params, initial.learner, initial.covariance.at(0), 0});
-  SpscChannel<TelemetryRecord> telemetry(8192);
-  SpscChannel<EventRecord> events(1024);
-  DaemonCycle cycle(cfg, CycleWiring{*hw.force, *hw.cnc, fnn, &fnn, telemetry, events, &mailbox});
-  hw.force->activate();
-  hw.cnc->activate();
 
   CycleContext ctx;
   ctx.wake.dt_ns = 1'000'000;
@@ -40,17 +32,17 @@ TEST(DaemonCycleSnapshot, CarriesEveryLearnedParameterOfAnFnn5Model) {
     for (int i = 0; i < cycles; ++i, ++ctx.cycle) {
       ctx.wake.now_ns += ctx.wake.dt_ns;
       ctx.wake.deadline_ns = ctx.wake.now_ns;
-      (void)cycle.run_cycle(ctx);
+      (void)rig.cycle.run_cycle(ctx);
       TelemetryRecord r;
-      while (telemetry.try_pop(r)) {
+      while (rig.telemetry.try_pop(r)) {
       }
       EventRecord e;
-      while (events.try_pop(e)) {
+      while (rig.events.try_pop(e)) {
       }
     }
   };
   run(20'000);  // 20 s: the first cut and some learning
-  ASSERT_GT(cycle.counters().controller_steps.load(), 1'000u);
+  ASSERT_GT(rig.cycle.counters().controller_steps.load(), 1'000u);
   const core::FnnParams& now = fnn.network().params();
   ASSERT_GT((now.w23 - initial.params.w23).cwiseAbs().maxCoeff(), 0.0) << "w23 did not learn";
 
