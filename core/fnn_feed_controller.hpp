@@ -60,7 +60,7 @@ struct FnnFeedControllerConfig {
   InputMemberships membership = MembershipKind::kGaussian;
   double period_s = 0.008;                  ///< controller step period the gains are meant for
   double error_range_n = 200.0;             ///< |e| at the universe edge: wa_e = 6 / range
-  double error_rate_range_n_per_s = 3000.0;  ///< |ec| at the universe edge
+  double error_rate_range_n_per_s = 1500.0;  ///< |ec| at the universe edge (error_range / this ~ loop delay)
   double output_gain_pct = 3.0;             ///< wf: override change per universe unit per step
   double feedback_error_gain_pct_per_n = 0.015;  ///< K_e
   double reference_time_constant_s = 0.05;  ///< T_ref of the reference response

@@ -83,7 +83,7 @@ fnn:
   tnorm: min
   membership: gaussian
   error_range_n: 200
-  error_rate_range_n_per_s: 3000
+  error_rate_range_n_per_s: 1500
   output_gain_pct: 3
   feedback_error_gain_pct_per_n: 0.015
   reference_time_constant_ms: 50

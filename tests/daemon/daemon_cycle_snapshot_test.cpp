@@ -46,12 +46,13 @@ TEST(DaemonCycleSnapshot, CarriesEveryLearnedParameterOfAnFnn5Model) {
   const core::FnnParams& now = fnn.network().params();
   ASSERT_GT((now.w23 - initial.params.w23).cwiseAbs().maxCoeff(), 0.0) << "w23 did not learn";
 
-  mailbox.release();  // drop the stale snapshot; the next due cycle writes a new one
-  run(static_cast<int>(cfg.telemetry.model_period_s * 1000.0) + 1);
+  // Drop the stale snapshot. A new one is long due, so the very next cycle
+  // writes it, at its end: then it must equal the parameters as they are.
+  mailbox.release();
+  run(1);
   const ModelSnapshot* s = mailbox.try_read();
   ASSERT_NE(s, nullptr);
-  // The snapshot is taken at the end of a cycle; the parameters may have
-  // moved since, so compare against the snapshot's own learner counter.
+  // `now` refers to the live parameters: nothing has run since the snapshot.
   EXPECT_EQ(s->learner.updates, fnn.learner().state().updates);
   EXPECT_EQ(s->params.wa, now.wa);
   EXPECT_EQ(s->params.centre, now.centre);
