@@ -55,7 +55,7 @@ controller:
     tnorm: min               # min | product
     membership: gaussian     # gaussian | fnn5 (Lee-Teng terms, 9 small Gaussians each), or per input: [gaussian, fnn5] (e, ec)
     error_range_n: 200
-    error_rate_range_n_per_s: 1500
+    error_rate_range_n_per_s: 1500   # error_range / this = how far ahead the rules extrapolate (~ the loop delay)
     output_gain_pct: 3
     feedback_error_gain_pct_per_n: 0.015
     learning:
