@@ -91,13 +91,7 @@ Fnn5Membership FnnNetwork::fnn5_membership(int i, int j) const noexcept {
   const int row = j >= 0 && j < shape_.terms ? shape_.fnn5_row(i, j) : -1;
   if (row < 0) return {};
   Fnn5Membership term = fnn5_[static_cast<std::size_t>(row)];
-  term.set_centre(params_.centre(i, j));
-  term.set_sigma(params_.sigma(i, j));
-  term.set_anchors(params_.fnn5_anchor(row, 0), params_.fnn5_anchor(row, 1));
-  auto w = term.weights();
-  for (int k = 0; k < kFnn5Components; ++k) {
-    w[static_cast<std::size_t>(k)] = params_.w23(row, k);
-  }
+  load_fnn5_term(term, row, i, j);
   return term;
 }
 
@@ -406,6 +400,11 @@ Fnn5Membership& FnnNetwork::fnn5_term(int row) noexcept {
   const int i = fnn5_input_[static_cast<std::size_t>(row / shape_.terms)];
   const int j = row % shape_.terms;
   Fnn5Membership& term = fnn5_[static_cast<std::size_t>(row)];
+  load_fnn5_term(term, row, i, j);
+  return term;
+}
+
+void FnnNetwork::load_fnn5_term(Fnn5Membership& term, int row, int i, int j) const noexcept {
   term.set_centre(params_.centre(i, j));
   term.set_sigma(params_.sigma(i, j));
   term.set_anchors(params_.fnn5_anchor(row, 0), params_.fnn5_anchor(row, 1));
@@ -413,7 +412,6 @@ Fnn5Membership& FnnNetwork::fnn5_term(int row) noexcept {
   for (int k = 0; k < kFnn5Components; ++k) {
     w[static_cast<std::size_t>(k)] = params_.w23(row, k);
   }
-  return term;
 }
 
 }  // namespace cncfnn::core

@@ -128,6 +128,8 @@ class FnnNetwork {
   void fire_nearest_rule() noexcept;
   // FNN5 terms: copy centre, sigma, w23 and the anchors of the term of w23 row `row` into its evaluator.
   Fnn5Membership& fnn5_term(int row) noexcept;
+  // Copy the parameters of w23 row `row` (term j of input i) into `term`.
+  void load_fnn5_term(Fnn5Membership& term, int row, int i, int j) const noexcept;
 
   FnnShape shape_;
   int rules_;
