@@ -11,23 +11,16 @@
 
 #include "config/config_error.hpp"
 #include "core/fnn_model_text.hpp"
+#include "tests/support/config_text.hpp"
 
 namespace cncfnn::daemon {
 namespace {
 
-std::string shipped_config() {
-  std::ifstream in(std::string(CNCFNN_SOURCE_DIR) + "/config/cncfnnd.yaml");
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test::read_text;
+using test::replace_once;
 
-std::string replace_once(std::string text, const std::string& from, const std::string& to) {
-  const auto pos = text.find(from);
-  EXPECT_NE(pos, std::string::npos) << "test bug: '" << from << "' not in the shipped config";
-  if (pos != std::string::npos) text.replace(pos, from.size(), to);
-  return text;
-}
+
+std::string shipped_config() { return read_text(std::string(CNCFNN_SOURCE_DIR) + "/config/cncfnnd.yaml"); }
 
 std::string load_error(const std::string& text) {
   try {

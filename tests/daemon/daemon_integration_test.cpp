@@ -20,6 +20,7 @@
 #include "sim/scenario.hpp"
 #include "tests/daemon/daemon_process.hpp"
 #include "tests/daemon/lcm_capture.hpp"
+#include "tests/support/config_text.hpp"
 
 namespace cncfnn::test {
 namespace {
@@ -27,19 +28,7 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-std::string shipped_config() {
-  std::ifstream in(std::string(CNCFNN_SOURCE_DIR) + "/config/cncfnnd.yaml");
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string replace_once(std::string text, const std::string& from, const std::string& to) {
-  const auto pos = text.find(from);
-  EXPECT_NE(pos, std::string::npos) << "test bug: '" << from << "' not in the config";
-  if (pos != std::string::npos) text.replace(pos, from.size(), to);
-  return text;
-}
+std::string shipped_config() { return read_text(std::string(CNCFNN_SOURCE_DIR) + "/config/cncfnnd.yaml"); }
 
 void sleep_s(double s) { std::this_thread::sleep_for(std::chrono::duration<double>(s)); }
 

@@ -37,6 +37,7 @@
 #include "tests/daemon/lcm_capture.hpp"
 #include "tests/hil/hil_checks.hpp"
 #include "tests/hil/peer_process.hpp"
+#include "tests/support/config_text.hpp"
 
 namespace cncfnn::test {
 namespace {
@@ -107,20 +108,6 @@ std::vector<Window> fault_windows() {
 }
 constexpr double kStopAtS = 19.6;   // SIGTERM to the daemon
 constexpr double kPeerRunS = 21.0;  // the peer outlives the daemon's shutdown ramp
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string replace_once(std::string text, const std::string& from, const std::string& to) {
-  const auto pos = text.find(from);
-  EXPECT_NE(pos, std::string::npos) << "test bug: '" << from << "' not in the shipped config";
-  if (pos != std::string::npos) text.replace(pos, from.size(), to);
-  return text;
-}
 
 void sleep_until_ns(std::int64_t t_ns) {
   const timespec ts{static_cast<time_t>(t_ns / kS), static_cast<long>(t_ns % kS)};
