@@ -8,7 +8,7 @@ tool:
   diameter_mm: 20
   teeth: 2
   helix_deg: 30
-  axial_disks: 24
+  axial_disks: 96
 workpiece:
   material: "Ti6Al4V"
   segments:

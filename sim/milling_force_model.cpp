@@ -22,23 +22,37 @@ MillingForceModel::MillingForceModel(const ToolGeometry& tool, const MaterialCoe
   }
   const double r0 = 0.5 * tool.diameter_mm;
   const double tan_helix = std::tan(tool.helix_deg * std::numbers::pi / 180.0);
-  dz_mm_ = max_axial_depth_mm / axial_disks;
+  const bool ball = tool.type == ToolType::kBallEnd;
+  // Equal lengths of cutting edge, not equal heights: near a ball's tip the
+  // radius changes fastest, and an equal-height bottom disk would carry a long
+  // stretch of edge that enters the cut all at once (a force step at every
+  // entry that the real, continuous edge does not make).
+  const double ball_height = ball ? std::min(max_axial_depth_mm, r0) : 0.0;
+  const double ball_arc = ball ? r0 * std::acos((r0 - ball_height) / r0) : 0.0;
+  const double edge_length = ball_arc + (max_axial_depth_mm - ball_height);
+  const auto height_at = [&](double s) {  // height above the tip at edge length s
+    return s < ball_arc ? r0 * (1.0 - std::cos(s / r0)) : ball_height + (s - ball_arc);
+  };
+  const double ds = edge_length / axial_disks;
   disks_.reserve(static_cast<std::size_t>(axial_disks));
   for (int k = 0; k < axial_disks; ++k) {
-    const double z = (k + 0.5) * dz_mm_;
+    const double s_mid = (k + 0.5) * ds;
     Disk d{};
-    d.z_low_mm = k * dz_mm_;
-    if (tool.type == ToolType::kBallEnd && z < r0) {
-      d.radius_mm = std::sqrt(r0 * r0 - (r0 - z) * (r0 - z));
-      d.sin_kappa = d.radius_mm / r0;
-      d.cos_kappa = (r0 - z) / r0;
+    d.z_low_mm = height_at(k * ds);
+    d.dz_mm = (k + 1 == axial_disks ? max_axial_depth_mm : height_at((k + 1) * ds)) - d.z_low_mm;
+    const double z = height_at(s_mid);
+    if (s_mid < ball_arc) {
+      const double kappa = s_mid / r0;
+      d.radius_mm = r0 * std::sin(kappa);
+      d.sin_kappa = std::sin(kappa);
+      d.cos_kappa = std::cos(kappa);
     } else {
       d.radius_mm = r0;
       d.sin_kappa = 1.0;
       d.cos_kappa = 0.0;
     }
     d.lag_rad = z * tan_helix / r0;
-    d.width_mm = dz_mm_ / d.sin_kappa;
+    d.width_mm = d.dz_mm / d.sin_kappa;  // db = dz / sin(kappa): h db sums to c sin(phi) a exactly
     disks_.push_back(d);
   }
 }
@@ -58,7 +72,7 @@ CuttingForce MillingForceModel::evaluate(double spindle_angle_rad, double x_tool
       const double s = std::sin(phi);
       const double c = std::cos(phi);
       const CutDepth depth = depth_at(x_tool_mm + d.radius_mm * s);
-      const double fraction = std::clamp((depth.axial_mm - d.z_low_mm) / dz_mm_, 0.0, 1.0);
+      const double fraction = std::clamp((depth.axial_mm - d.z_low_mm) / d.dz_mm, 0.0, 1.0);
       if (fraction <= 0.0 || depth.radial_mm <= 0.0) continue;
       // Entry/exit from the lateral boundary of the material, w = R0 - ae.
       const double w = r0 - depth.radial_mm;

@@ -3,7 +3,8 @@
 // ch. 2; ball-end geometry after Lee and Altintas, "Prediction of ball-end
 // milling forces from orthogonal cutting data", IJMTM 36 (1996) 1059-1072).
 //
-// The cutter is cut into axial disks of height dz. At disk k (height z above
+// The cutter is cut into axial disks of equal cutting-edge length (on a ball:
+// equal steps of kappa, so the disks are thin near the tip). At disk k (height z above
 // the tip), local radius R(z) (ball: sqrt(R0^2 - (R0 - z)^2) below z = R0,
 // R0 above) and axial immersion angle kappa (sin kappa = R(z)/R0; 90 deg on
 // the cylinder). Tooth j is at immersion phi = theta + j 2pi/Z - psi(z), with
@@ -62,6 +63,7 @@ class MillingForceModel {
  private:
   struct Disk {
     double z_low_mm;   // bottom of the disk above the tip
+    double dz_mm;      // its height
     double radius_mm;  // local radius at the disk centre
     double sin_kappa;
     double cos_kappa;
@@ -76,7 +78,6 @@ class MillingForceModel {
   ToolGeometry tool_;
   MaterialCoefficients material_;
   MillingMode mode_;
-  double dz_mm_ = 0.0;
   std::vector<Disk> disks_;
 };
 

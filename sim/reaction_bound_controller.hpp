@@ -14,8 +14,11 @@
 // loop's own limits still apply to it: the supervisor's slew limit, the PMC
 // scan, the feed drive's dead time, lag and acceleration limit, and the
 // conditioning delay. So the peak it lets through is the floor the physics
-// and the CNC set, up to the state at the step (feed, tooth phase): on the
-// reference scenarios controllers came up to 1.6 points under it
+// and the CNC set, up to the state at the step (feed, tooth phase). The
+// trigger is low (1 %, still above what the amplifier noise reaches in a
+// settled cut): a step now rises over several teeth as the cutter's disks
+// meet it, and with a 2 % trigger the device reacted a tooth late, so that
+// controllers reading the first rise got up to 1.6 points under it
 // (docs/reproduction.md).
 
 #include "core/feed_controller.hpp"
@@ -26,7 +29,7 @@ namespace cncfnn::sim {
 
 struct ReactionBoundConfig {
   core::PiFeedControllerConfig pi;  ///< regulation between depth changes
-  double trigger_pct = 2.0;         ///< react when the force is this far above the reference
+  double trigger_pct = 1.0;         ///< react when the force is this far above the reference (2 N rms noise: no false trigger)
   double settle_band_pct = 5.0;     ///< "settled": |e| within this band ...
   double arm_time_s = 0.5;          ///< ... for this long
   double min_override_pct = 10.0;   ///< the command at a trigger

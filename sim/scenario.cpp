@@ -35,7 +35,7 @@ Scenario default_scenario() {
       "Zhou et al. 2002 set-up: Ti6Al4V slot, 20 mm two-flute ball-end mill, 1200 rpm, 750 N; axial depth "
       "2.0 -> 2.75 -> 3.5 mm; F programmed for 750 N at the deepest cut";
   s.time_limit_s = 180.0;
-  s.machine.axial_disks = 24;
+  s.machine.axial_disks = 96;
   s.machine.adc.scan_rate_hz = 10000.0;
   s.machine.material = find_material(load_materials(default_materials_path()), "Ti6Al4V");
   s.machine.geometry =

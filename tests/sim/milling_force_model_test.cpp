@@ -2,8 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <string>
+#include <vector>
+
+#include "sim/scenario.hpp"
 
 namespace cncfnn::sim {
 namespace {
@@ -148,6 +153,53 @@ TEST(MillingForceModel, DepthRampGivesForceBetweenTheEndDepths) {
   const double hi = mean_over_revolution(model, 0.1, 3.0, 20.0).fy_n;
   EXPECT_GT(mean_ramp, lo);
   EXPECT_LT(mean_ramp, hi);
+}
+
+// Tooth-peak resultant per tooth period while the tool moves at 300 mm/min
+// (the feed of the scenarios' 2 mm cuts) from x0 to x1, sampled finely in
+// angle so that only the axial discretisation differs between cutters.
+std::vector<double> tooth_peaks_along(const MachineConfig& m, int disks, const CutGeometry& g, double x0, double x1) {
+  const MillingForceModel model(m.tool, m.material, m.milling_mode, 3.5, disks);
+  constexpr int kSamplesPerTooth = 60;
+  const double teeth = m.tool.teeth;
+  const double fz = 300.0 / (1200.0 * teeth);
+  const double dx = fz / kSamplesPerTooth;
+  std::vector<double> peaks;
+  double theta = 0.0;
+  for (double x = x0; x < x1;) {
+    double peak = 0.0;
+    for (int i = 0; i < kSamplesPerTooth; ++i, x += dx, theta += 2 * kPi / teeth / kSamplesPerTooth) {
+      const CuttingForce f = model.force(theta, x, fz, g);
+      peak = std::max(peak, std::hypot(f.fx_n, f.fy_n));
+    }
+    peaks.push_back(peak);
+  }
+  return peaks;
+}
+
+double max_difference(const std::vector<double>& a, const std::vector<double>& b) {
+  double d = 0.0;
+  for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i) d = std::max(d, std::abs(a[i] - b[i]));
+  return d;
+}
+
+TEST(MillingForceModel, BundledDiskCountResolvesEntryAndDepthStepWithinTenNewtonsOfAFinerCutter) {
+  // The controlled force at an entry or a depth step must come from the cut,
+  // not from disks entering one at a time: with 24 equal-height disks the
+  // ball's bottom disk entered in one tooth and added 65 N (9 % of 750 N) at
+  // the end of every entry. Each bundled scenario's count against 8x finer.
+  for (const char* name : {"fig05_depth_steps_up", "fig09_depth_up_down", "fig12_ramp_gap"}) {
+    const Scenario s = load_scenario(std::string(CNCFNN_SCENARIO_DIR) + "/" + name + ".yaml");
+    const int disks = s.machine.axial_disks;
+    const CutGeometry entry({{0.0, 100.0, 2.0, 2.0, 20.0}});
+    const CutGeometry step({{-100.0, 0.0, 2.0, 2.0, 20.0}, {0.0, 100.0, 2.75, 2.75, 20.0}});
+    for (const CutGeometry* g : {&entry, &step}) {
+      const auto coarse = tooth_peaks_along(s.machine, disks, *g, -11.0, 2.0);
+      const auto fine = tooth_peaks_along(s.machine, 8 * disks, *g, -11.0, 2.0);
+      EXPECT_LT(max_difference(coarse, fine), 10.0) << name << ", " << disks << " disks, "
+                                                    << (g == &entry ? "entry" : "depth step");
+    }
+  }
 }
 
 TEST(MillingForceModel, RejectsNonPhysicalGeometry) {

@@ -18,7 +18,6 @@ Scenario steps_scenario() {
                                     {26.0, 38.0, 3.5, 3.5, 20.0}});
   s.machine.cnc.path_start_mm = -12.0;
   s.machine.cnc.path_end_mm = 36.0;
-  s.machine.axial_disks = 20;
   return s;
 }
 
