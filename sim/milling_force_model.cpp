@@ -1,6 +1,7 @@
 #include "sim/milling_force_model.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -14,8 +15,9 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 MillingForceModel::MillingForceModel(const ToolGeometry& tool, const MaterialCoefficients& material, MillingMode mode,
                                      double max_axial_depth_mm, int axial_disks)
     : tool_(tool), material_(material), mode_(mode) {
-  if (!(tool.diameter_mm > 0.0) || tool.teeth < 1 || !(tool.helix_deg >= 0.0 && tool.helix_deg < 90.0)) {
-    throw std::invalid_argument("MillingForceModel: need diameter > 0, teeth >= 1, 0 <= helix < 90 deg");
+  if (!(tool.diameter_mm > 0.0) || tool.teeth < 1 || tool.teeth > kMaxTeeth ||
+      !(tool.helix_deg >= 0.0 && tool.helix_deg < 90.0)) {
+    throw std::invalid_argument("MillingForceModel: need diameter > 0, 1 <= teeth <= 16, 0 <= helix < 90 deg");
   }
   if (!(max_axial_depth_mm > 0.0) || axial_disks < 1) {
     throw std::invalid_argument("MillingForceModel: need max axial depth > 0 and at least one disk");
@@ -51,7 +53,8 @@ MillingForceModel::MillingForceModel(const ToolGeometry& tool, const MaterialCoe
       d.sin_kappa = 1.0;
       d.cos_kappa = 0.0;
     }
-    d.lag_rad = z * tan_helix / r0;
+    d.sin_lag = std::sin(z * tan_helix / r0);
+    d.cos_lag = std::cos(z * tan_helix / r0);
     d.width_mm = d.dz_mm / d.sin_kappa;  // db = dz / sin(kappa): h db sums to c sin(phi) a exactly
     disks_.push_back(d);
   }
@@ -63,22 +66,32 @@ CuttingForce MillingForceModel::evaluate(double spindle_angle_rad, double x_tool
   const MaterialCoefficients& m = material_;
   const double r0 = 0.5 * tool_.diameter_mm;
   const double pitch = kTwoPi / tool_.teeth;
+  // sin and cos of each tooth's angle once per call; a disk's immersion
+  // phi = theta_j - lag by the angle-difference identities (no trig per element).
+  std::array<double, kMaxTeeth> sin_tooth{};
+  std::array<double, kMaxTeeth> cos_tooth{};
+  for (int j = 0; j < tool_.teeth; ++j) {
+    sin_tooth[static_cast<std::size_t>(j)] = std::sin(spindle_angle_rad + j * pitch);
+    cos_tooth[static_cast<std::size_t>(j)] = std::cos(spindle_angle_rad + j * pitch);
+  }
   CuttingForce f;
   for (const Disk& d : disks_) {
     for (int j = 0; j < tool_.teeth; ++j) {
-      double phi = std::fmod(spindle_angle_rad + j * pitch - d.lag_rad, kTwoPi);
-      if (phi < 0.0) phi += kTwoPi;
-      if (phi > std::numbers::pi) continue;  // teeth on the far half never cut in these geometries
-      const double s = std::sin(phi);
-      const double c = std::cos(phi);
+      const double st = sin_tooth[static_cast<std::size_t>(j)];
+      const double ct = cos_tooth[static_cast<std::size_t>(j)];
+      const double s = st * d.cos_lag - ct * d.sin_lag;  // sin(phi)
+      const double c = ct * d.cos_lag + st * d.sin_lag;  // cos(phi)
+      if (s < 0.0) continue;  // phi in (pi, 2 pi): teeth on the far half never cut in these geometries
       const CutDepth depth = depth_at(x_tool_mm + d.radius_mm * s);
       const double fraction = std::clamp((depth.axial_mm - d.z_low_mm) / d.dz_mm, 0.0, 1.0);
       if (fraction <= 0.0 || depth.radial_mm <= 0.0) continue;
       // Entry/exit from the lateral boundary of the material, w = R0 - ae.
       const double w = r0 - depth.radial_mm;
       if (w >= d.radius_mm) continue;
-      const double swept = std::acos(std::max(-1.0, w / d.radius_mm));
-      const bool in_cut = mode_ == MillingMode::kUp ? phi <= swept : phi >= std::numbers::pi - swept;
+      // phi in [0, pi] lies in the swept arc [0, acos(w / R)] (up) or
+      // [pi - acos(w / R), pi] (down); compared on cos(phi), which falls with phi.
+      const double cos_swept = std::max(-1.0, w / d.radius_mm);
+      const bool in_cut = mode_ == MillingMode::kUp ? c >= cos_swept : c <= -cos_swept;
       if (!in_cut) continue;
       const double h = feed_per_tooth_mm * s * d.sin_kappa;
       const double db = d.width_mm * fraction;

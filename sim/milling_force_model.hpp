@@ -43,8 +43,10 @@ static_assert(std::is_trivially_copyable_v<CuttingForce>);
 
 class MillingForceModel {
  public:
+  static constexpr int kMaxTeeth = 16;
+
   /// Discretises the cutter up to max_axial_depth_mm into axial_disks disks.
-  /// Throws std::invalid_argument on non-physical geometry.
+  /// Throws std::invalid_argument on non-physical geometry or more than kMaxTeeth teeth.
   MillingForceModel(const ToolGeometry& tool, const MaterialCoefficients& material, MillingMode mode,
                     double max_axial_depth_mm, int axial_disks);
 
@@ -67,7 +69,8 @@ class MillingForceModel {
     double radius_mm;  // local radius at the disk centre
     double sin_kappa;
     double cos_kappa;
-    double lag_rad;
+    double sin_lag;    // helix lag psi(z) as sin and cos
+    double cos_lag;
     double width_mm;   // db = dz / sin(kappa)
   };
 
