@@ -207,6 +207,8 @@ TEST(MillingForceModel, RejectsNonPhysicalGeometry) {
   t.teeth = 0;
   EXPECT_THROW(MillingForceModel(t, ti(), MillingMode::kUp, 2.0, 10), std::invalid_argument);
   EXPECT_THROW(MillingForceModel(flat(), ti(), MillingMode::kUp, 0.0, 10), std::invalid_argument);
+  t.teeth = MillingForceModel::kMaxTeeth + 1;  // the per-call sin/cos table holds kMaxTeeth
+  EXPECT_THROW(MillingForceModel(t, ti(), MillingMode::kUp, 2.0, 10), std::invalid_argument);
 }
 
 }  // namespace
