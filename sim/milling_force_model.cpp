@@ -53,8 +53,9 @@ MillingForceModel::MillingForceModel(const ToolGeometry& tool, const MaterialCoe
       d.sin_kappa = 1.0;
       d.cos_kappa = 0.0;
     }
-    d.sin_lag = std::sin(z * tan_helix / r0);
-    d.cos_lag = std::cos(z * tan_helix / r0);
+    d.lag_rad = z * tan_helix / r0;
+    d.sin_lag = std::sin(d.lag_rad);
+    d.cos_lag = std::cos(d.lag_rad);
     d.width_mm = d.dz_mm / d.sin_kappa;  // db = dz / sin(kappa): h db sums to c sin(phi) a exactly
     disks_.push_back(d);
   }

@@ -45,6 +45,19 @@ class MillingForceModel {
  public:
   static constexpr int kMaxTeeth = 16;
 
+  /// One slice of the cutter, as the model discretised it.
+  struct Disk {
+    double z_low_mm;   // bottom of the disk above the tip
+    double dz_mm;      // its height
+    double radius_mm;  // local radius at the disk centre
+    double sin_kappa;
+    double cos_kappa;
+    double lag_rad;    // helix lag psi(z)
+    double sin_lag;    // and its sin and cos
+    double cos_lag;
+    double width_mm;   // db = dz / sin(kappa)
+  };
+
   /// Discretises the cutter up to max_axial_depth_mm into axial_disks disks.
   /// Throws std::invalid_argument on non-physical geometry or more than kMaxTeeth teeth.
   MillingForceModel(const ToolGeometry& tool, const MaterialCoefficients& material, MillingMode mode,
@@ -61,19 +74,11 @@ class MillingForceModel {
                                            double axial_depth_mm, double radial_depth_mm) const noexcept;
 
   [[nodiscard]] const ToolGeometry& tool() const noexcept { return tool_; }
+  [[nodiscard]] const MaterialCoefficients& material() const noexcept { return material_; }
+  [[nodiscard]] MillingMode mode() const noexcept { return mode_; }
+  [[nodiscard]] const std::vector<Disk>& disks() const noexcept { return disks_; }
 
  private:
-  struct Disk {
-    double z_low_mm;   // bottom of the disk above the tip
-    double dz_mm;      // its height
-    double radius_mm;  // local radius at the disk centre
-    double sin_kappa;
-    double cos_kappa;
-    double sin_lag;    // helix lag psi(z) as sin and cos
-    double cos_lag;
-    double width_mm;   // db = dz / sin(kappa)
-  };
-
   template <class DepthAt>
   CuttingForce evaluate(double spindle_angle_rad, double x_tool_mm, double feed_per_tooth_mm,
                         const DepthAt& depth_at) const noexcept;

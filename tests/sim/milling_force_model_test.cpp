@@ -8,7 +8,10 @@
 #include <string>
 #include <vector>
 
+#include <random>
+
 #include "sim/scenario.hpp"
+#include "tests/support/milling_force_reference.hpp"
 
 namespace cncfnn::sim {
 namespace {
@@ -198,6 +201,34 @@ TEST(MillingForceModel, BundledDiskCountResolvesEntryAndDepthStepWithinTenNewton
       const auto fine = tooth_peaks_along(s.machine, 8 * disks, *g, -11.0, 2.0);
       EXPECT_LT(max_difference(coarse, fine), 10.0) << name << ", " << disks << " disks, "
                                                     << (g == &entry ? "entry" : "depth step");
+    }
+  }
+}
+
+TEST(MillingForceModel, ForceWithoutTrigonometryPerElementEqualsTheFormulaElementByElement) {
+  // The model takes sin and cos once per tooth and call and gets phi of each
+  // disk by the angle-difference identities; the formula takes them per element.
+  ToolGeometry ball = flat();
+  ball.type = ToolType::kBallEnd;
+  ball.teeth = 3;
+  const CutGeometry g({{0.0, 30.0, 2.0, 2.0, 20.0}, {30.0, 60.0, 2.75, 3.5, 12.0}, {70.0, 90.0, 3.5, 3.5, 6.0}});
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> angle(-40.0, 40.0), x(-12.0, 95.0), fz(0.02, 0.2);
+  for (const ToolGeometry& tool : {flat(), ball}) {
+    for (MillingMode mode : {MillingMode::kUp, MillingMode::kDown}) {
+      const MillingForceModel model(tool, ti(), mode, 3.5, 96);
+      int cutting = 0;
+      for (int i = 0; i < 5000; ++i) {
+        const double th = angle(rng), xt = x(rng), c = fz(rng);
+        const CuttingForce a = model.force(th, xt, c, g);
+        const CuttingForce b = testing::reference_force(model, th, xt, c, g);
+        ASSERT_NEAR(a.fx_n, b.fx_n, 1e-9) << th << " " << xt;
+        ASSERT_NEAR(a.fy_n, b.fy_n, 1e-9) << th << " " << xt;
+        ASSERT_NEAR(a.fz_n, b.fz_n, 1e-9) << th << " " << xt;
+        ASSERT_NEAR(a.torque_n_m, b.torque_n_m, 1e-12) << th << " " << xt;
+        cutting += std::abs(b.fy_n) > 1.0;
+      }
+      EXPECT_GT(cutting, 1000) << "most samples cut";
     }
   }
 }
