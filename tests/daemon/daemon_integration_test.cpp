@@ -102,8 +102,14 @@ TEST_F(DaemonIntegration, RegulatesPublishesAtTheLoopRateAndStopsSafelyOnSigterm
   d.signal(SIGTERM);
   ASSERT_EQ(d.wait_exit(10.0), 0) << d.output();
   sleep_s(0.2);
-  const auto st = cap.status();
+  const auto st = cap.status_in_cycle_order();
   ASSERT_GT(st.size(), 5000u) << d.output();
+  std::size_t swapped = 0;  // arrived out of cycle order (UDP on a loaded host): reported, not a failure
+  {
+    const auto arrived = cap.status();
+    for (std::size_t i = 1; i < arrived.size(); ++i) swapped += arrived[i].msg.cycle < arrived[i - 1].msg.cycle;
+  }
+  RecordProperty("status_arrived_out_of_order", static_cast<int>(swapped));
 
   // Rate: one status per 1 ms cycle, nothing lost between processes.
   const auto& first = st.front().msg;
@@ -116,9 +122,14 @@ TEST_F(DaemonIntegration, RegulatesPublishesAtTheLoopRateAndStopsSafelyOnSigterm
   bool saw_learning = false;
   bool saw_ebp_or_sn = false;
   std::int64_t prev_t = 0;
+  std::int64_t prev_cycle = -1;
   for (const auto& s : st) {
     ASSERT_LT(s.size_bytes, 1400);
-    ASSERT_GT(s.msg.t_ns, prev_t);
+    // One daemon, each cycle once, stamped in time order (a second daemon
+    // on this port would repeat cycle numbers).
+    ASSERT_GT(s.msg.cycle, prev_cycle) << swapped << " status messages arrived out of order";
+    ASSERT_GT(s.msg.t_ns, prev_t) << "cycle " << s.msg.cycle;
+    prev_cycle = s.msg.cycle;
     prev_t = s.msg.t_ns;
     EXPECT_DOUBLE_EQ(s.msg.reference_n, 750.0);
     saw_learning |= s.msg.learning;
@@ -271,7 +282,7 @@ TEST_F(DaemonIntegration, SupervisorReactsEndToEndToStaleNanRailAndOverload) {
   EXPECT_GE(received, logged_total * 9 / 10);
 
   // During each sensor fault the override never rises; overload cuts to FMIN at once.
-  const auto st = cap.status();
+  const auto st = cap.status_in_cycle_order();
   ASSERT_FALSE(st.empty());
   int prev = -1;
   bool in_fault = false;

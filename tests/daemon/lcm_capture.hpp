@@ -4,6 +4,7 @@
 
 #include <lcm/lcm-cpp.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <mutex>
@@ -41,9 +42,20 @@ class LcmCapture {
   }
   [[nodiscard]] bool good() { return lcm_.good(); }
 
+  /// In the order of arrival.
   std::vector<TimedStatus> status() {
     const std::lock_guard<std::mutex> l(m_);
     return status_;
+  }
+  /// In the daemon's cycle order. UDP does not keep order: on a loaded host
+  /// loopback datagrams can arrive swapped when the sender moves between CPUs
+  /// (each CPU has its own receive queue), so order by the cycle stamped in
+  /// each message, as lcm-logger's readers must.
+  std::vector<TimedStatus> status_in_cycle_order() {
+    std::vector<TimedStatus> v = status();
+    std::stable_sort(v.begin(), v.end(),
+                     [](const TimedStatus& a, const TimedStatus& b) { return a.msg.cycle < b.msg.cycle; });
+    return v;
   }
   std::vector<cncfnn_lcm::event_t> events() {
     const std::lock_guard<std::mutex> l(m_);
