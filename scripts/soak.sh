@@ -8,10 +8,12 @@
 #   SOAK_MAX_RSS_GROWTH_KIB (default 1024), SOAK_LCM_PORT (default 7697),
 #   SOAK_OUT (directory for the log and report; default a new temp directory).
 # Fails (exit 1) if the daemon does not exit 0, memory grows past the limit
-# after the warm-up, a supervisor event is logged (the default simulation
-# cuts without one), the safe stop is not confirmed or the model was not saved.
-# Overruns and latency are reported, not judged: that is the kernel's part
-# (docs/realtime.md, latency-bench.sh).
+# after the warm-up, the supervisor stops the cut (a latched feed hold:
+# breakage, overload, a fault that lasted, divergence: the default simulation
+# cuts without any), the safe stop is not confirmed or the model was not saved.
+# Overruns, latency and short stale-sensor holds are reported, not judged: on a
+# kernel without PREEMPT_RT a late wake-up reads as a stale sensor, and the
+# hold is the right reaction (docs/realtime.md, latency-bench.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 secs=${1:-3600}
@@ -64,6 +66,7 @@ wait "$pid"; rc=$?
 set -e
 
 events=$(grep -c '\[warning\] event ' "$log" || true)
+stopping_events=$(grep -cE '\[warning\] event (tool_breakage|overload_feed_hold|fault_feed_hold|learning_diverged|controller_invalid) ' "$log" || true)
 event_kinds=$(grep -o '\[warning\] event [a-z_]*' "$log" | awk '{print $3}' | sort | uniq -c | awk '{printf "%s%s x%s", sep, $2, $1; sep=", "}' || true)
 stop_line=$(grep 'stopped' "$log" | tail -1 || true)
 drops=$(sed -nE 's/.*telemetry drops ([0-9]+).*/\1/p' <<< "$stop_line" || true)
@@ -81,6 +84,7 @@ growth=$(( ${last:-0} - ${base:-0} ))
   sed -nE 's/^(cycles|overruns|p50_us|p99_us|p999_us|max_us) /\1 /p' "$out/latency.txt" 2>/dev/null || true
   echo "telemetry_drops ${drops:-n/a}"
   echo "supervisor_events $events${event_kinds:+ ($event_kinds)}"
+  echo "cut_stopping_events $stopping_events"
   echo "model_saves $saved"
   echo "safe_stop $safe"
 } | tee "$out/report.txt"
@@ -89,7 +93,7 @@ fail=0
 [ "$rc" -eq 0 ] || { echo "soak: FAIL daemon exit code $rc (see $log)"; fail=1; }
 [ -n "$base" ] || { echo "soak: FAIL no memory sample after the ${warmup} s warm-up"; fail=1; }
 [ "$growth" -le "$max_growth_kib" ] || { echo "soak: FAIL resident memory grew $growth KiB (limit $max_growth_kib)"; fail=1; }
-[ "$events" -eq 0 ] || { echo "soak: FAIL $events supervisor events on the default simulation"; fail=1; }
+[ "$stopping_events" -eq 0 ] || { echo "soak: FAIL $stopping_events events that stop the cut on the default simulation"; fail=1; }
 [ "$safe" = yes ] || { echo "soak: FAIL safe stop not confirmed: $stop_line"; fail=1; }
 [ "$saved" -ge 1 ] || { echo "soak: FAIL the model was never saved"; fail=1; }
 if [ "$fail" -eq 0 ]; then echo "soak: passed"; fi
