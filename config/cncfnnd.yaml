@@ -119,7 +119,9 @@ telemetry:
   status_channel: CNCFNN_STATUS
   event_channel: CNCFNN_EVENT
   model_channel: CNCFNN_MODEL
-  status_decimation: 1       # every cycle
+  trace_channel: CNCFNN_TRACE   # every cycle, trace_batch cycles per message (lcm-logger, cncfnn-lcm2csv)
+  status_decimation: 20      # status every 20th cycle (50 Hz at 1 ms): the live view (lcm-spy)
+  trace_batch: 10            # 1..10: a batch stays one UDP datagram (< 1400 bytes)
   model_period_s: 1.0
   queue_capacity: 8192
 

@@ -8,7 +8,7 @@ find_package(Threads REQUIRED)
 find_program(LCM_GEN lcm-gen REQUIRED)
 
 # LCM message types: C++ headers generated at build time.
-set(CNCFNN_LCM_TYPES status_t event_t model_t)
+set(CNCFNN_LCM_TYPES status_t trace_t event_t model_t)
 set(lcm_gen_dir ${CMAKE_CURRENT_BINARY_DIR}/lcmtypes)
 set(lcm_sources "")
 set(lcm_headers "")
@@ -23,7 +23,9 @@ add_custom_command(
   COMMENT "lcm-gen: cncfnn_lcm types")
 add_custom_target(cncfnn_lcmtypes_gen DEPENDS ${lcm_headers})
 add_library(cncfnn_lcmtypes INTERFACE)
-target_include_directories(cncfnn_lcmtypes INTERFACE ${lcm_gen_dir})
+# SYSTEM: lcm-gen's code for nested types compares a void* with a function
+# pointer, which -Wpedantic rejects; it is generated, not ours to fix.
+target_include_directories(cncfnn_lcmtypes SYSTEM INTERFACE ${lcm_gen_dir})
 target_link_libraries(cncfnn_lcmtypes INTERFACE PkgConfig::LCM)
 # lcm-gen 1.3.1's C++ coders type-pun doubles through integer pointers; with
 # strict aliasing GCC -O3 may drop those writes (decoded doubles came out 0).

@@ -210,7 +210,9 @@ int run(const DaemonConfig& cfg, const DaemonOptions& opt, spdlog::logger& log) 
     mailbox = std::make_unique<ModelMailbox>(like);
   }
   LcmPublisher lcm(cfg.telemetry.lcm_url,
-                   LcmChannels{cfg.telemetry.status_channel, cfg.telemetry.event_channel, cfg.telemetry.model_channel});
+                   LcmChannels{cfg.telemetry.status_channel, cfg.telemetry.event_channel, cfg.telemetry.model_channel,
+                               cfg.telemetry.trace_channel},
+                   TelemetryRates{cfg.telemetry.status_decimation, cfg.telemetry.trace_batch});
 
   // 2. Real time for the process, then the hardware.
   RtReport rt_report;
@@ -281,7 +283,7 @@ int run(const DaemonConfig& cfg, const DaemonOptions& opt, spdlog::logger& log) 
     }
     TelemetryRecord r;
     while (telemetry.try_pop(r)) {
-      if (r.cycle % cfg.telemetry.status_decimation == 0) lcm.publish(r, telemetry.dropped());
+      lcm.publish(r, telemetry.dropped());
       last = r;
       ++records;
     }
@@ -327,6 +329,10 @@ int run(const DaemonConfig& cfg, const DaemonOptions& opt, spdlog::logger& log) 
     }
   }
   loop.join();
+  // The cycles after the last drain, then the partial trace batch: the log
+  // ends with the safe state, not 10 ms before it.
+  for (TelemetryRecord r; telemetry.try_pop(r);) lcm.publish(r, telemetry.dropped());
+  lcm.flush_trace();
 
   // 4. Safe state reached (or forced): release the hardware, persist the model.
   const bool safe = cycle.counters().safe.load();

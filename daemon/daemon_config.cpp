@@ -241,7 +241,9 @@ void read_telemetry(ConfigNode n, TelemetryConfig& c) {
   c.status_channel = n.get<std::string>("status_channel");
   c.event_channel = n.get<std::string>("event_channel");
   c.model_channel = n.get<std::string>("model_channel");
+  c.trace_channel = n.get<std::string>("trace_channel");
   c.status_decimation = n.get<std::uint32_t>("status_decimation", 1, 100'000);
+  c.trace_batch = n.get<std::uint32_t>("trace_batch", 1, kMaxTraceBatch);
   c.model_period_s = n.get<double>("model_period_s", Range::open_closed(0.0, 3600.0));
   c.queue_capacity = n.get<std::uint32_t>("queue_capacity", 16, 1'000'000);
 }

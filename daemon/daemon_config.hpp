@@ -76,12 +76,19 @@ struct ControllerConfig {
   double checkpoint_period_s = 1.0;
 };
 
+/// Records per trace message: 10 status records (123 bytes each without their
+/// type hash) and the batch header stay under one 1400-byte UDP datagram
+/// (tests/daemon/lcm_publisher_test.cpp checks the encoded size).
+inline constexpr std::uint32_t kMaxTraceBatch = 10;
+
 struct TelemetryConfig {
   std::string lcm_url = "udpm://239.255.76.67:7667?ttl=0";
   std::string status_channel = "CNCFNN_STATUS";
   std::string event_channel = "CNCFNN_EVENT";
   std::string model_channel = "CNCFNN_MODEL";
-  std::uint32_t status_decimation = 1;  ///< publish every n-th cycle
+  std::string trace_channel = "CNCFNN_TRACE";
+  std::uint32_t status_decimation = 20;  ///< status every n-th cycle (lcm-spy); the trace has every cycle
+  std::uint32_t trace_batch = 10;        ///< cycles per trace message (one datagram)
   double model_period_s = 1.0;
   std::uint32_t queue_capacity = 8192;
 };

@@ -49,8 +49,12 @@ cncfnn_lcm::event_t to_lcm(const EventRecord& r) {
   return m;
 }
 
-LcmPublisher::LcmPublisher(const std::string& url, LcmChannels channels)
-    : lcm_(std::make_unique<lcm::LCM>(url)), channels_(std::move(channels)) {
+LcmPublisher::LcmPublisher(const std::string& url, LcmChannels channels, TelemetryRates rates)
+    : lcm_(std::make_unique<lcm::LCM>(url)), channels_(std::move(channels)), rates_(rates) {
+  if (rates_.status_decimation == 0 || rates_.trace_batch == 0) {
+    throw std::invalid_argument("status decimation and trace batch must be at least 1");
+  }
+  trace_.records.reserve(rates_.trace_batch);
   if (!lcm_->good()) {
     std::string msg = "LCM could not be initialised with URL '" + url + "'";
     if (url.rfind("udpm://", 0) == 0) {
@@ -63,7 +67,17 @@ LcmPublisher::LcmPublisher(const std::string& url, LcmChannels channels)
 
 void LcmPublisher::publish(const TelemetryRecord& r, std::uint64_t drops) {
   const auto m = to_lcm(r, drops);
-  if (lcm_->publish(channels_.status, &m) != 0) ++failures_;
+  if (r.cycle % rates_.status_decimation == 0 && lcm_->publish(channels_.status, &m) != 0) ++failures_;
+  trace_.records.push_back(m);
+  if (trace_.records.size() >= rates_.trace_batch) flush_trace();
+}
+
+void LcmPublisher::flush_trace() {
+  if (trace_.records.empty()) return;
+  trace_.n = static_cast<int16_t>(trace_.records.size());
+  trace_.t_ns = trace_.records.back().t_ns;
+  if (lcm_->publish(channels_.trace, &trace_) != 0) ++failures_;
+  trace_.records.clear();
 }
 
 void LcmPublisher::publish(const EventRecord& r) {

@@ -10,6 +10,7 @@
 #include "cncfnn_lcm/event_t.hpp"
 #include "cncfnn_lcm/model_t.hpp"
 #include "cncfnn_lcm/status_t.hpp"
+#include "cncfnn_lcm/trace_t.hpp"
 #include "daemon/telemetry_record.hpp"
 
 namespace cncfnn::daemon {
@@ -18,6 +19,14 @@ struct LcmChannels {
   std::string status = "CNCFNN_STATUS";
   std::string event = "CNCFNN_EVENT";
   std::string model = "CNCFNN_MODEL";
+  std::string trace = "CNCFNN_TRACE";
+};
+
+/// How the per-cycle records go out: every record in the trace, batched;
+/// every n-th also alone on the status channel (a light live view).
+struct TelemetryRates {
+  std::uint32_t status_decimation = 1;
+  std::uint32_t trace_batch = 1;
 };
 
 /// Default URL: multicast on the host only (ttl=0).
@@ -30,9 +39,13 @@ class LcmPublisher {
  public:
   /// Throws std::runtime_error naming the URL (and, for udpm, the multicast
   /// route fix) if LCM cannot be initialised.
-  LcmPublisher(const std::string& url, LcmChannels channels);
+  LcmPublisher(const std::string& url, LcmChannels channels, TelemetryRates rates = {});
 
+  /// One cycle's record: appended to the trace batch (sent when full), and
+  /// sent on the status channel when its cycle is a multiple of the decimation.
   void publish(const TelemetryRecord& r, std::uint64_t drops);
+  /// Sends a partly filled trace batch (at stop, so the last cycles are not lost).
+  void flush_trace();
   void publish(const EventRecord& r);
   void publish(const cncfnn_lcm::model_t& m);
   [[nodiscard]] std::uint64_t failures() const noexcept { return failures_; }
@@ -40,6 +53,8 @@ class LcmPublisher {
  private:
   std::unique_ptr<lcm::LCM> lcm_;
   LcmChannels channels_;
+  TelemetryRates rates_;
+  cncfnn_lcm::trace_t trace_{};
   std::uint64_t failures_ = 0;
 };
 

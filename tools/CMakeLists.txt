@@ -25,5 +25,6 @@ cncfnn_set_warnings(cncfnn-canpeer)
 
 # LCM log of the daemon -> cncfnn-sim trace CSV (for scripts/plot-trace.sh).
 add_executable(cncfnn-lcm2csv cncfnn_lcm2csv.cpp)
-target_link_libraries(cncfnn-lcm2csv PRIVATE cncfnn_lcmtypes cncfnn_sim)
+target_link_libraries(cncfnn-lcm2csv PRIVATE cncfnn_lcmtypes cncfnn_sim CLI11::CLI11)
+target_compile_definitions(cncfnn-lcm2csv PRIVATE CNCFNN_VERSION="${PROJECT_VERSION}")
 cncfnn_set_warnings(cncfnn-lcm2csv)

@@ -118,6 +118,10 @@ TEST_F(DaemonIntegration, RegulatesPublishesAtTheLoopRateAndStopsSafelyOnSigterm
   // (a deadline missed under host load is skipped, not made up: a few % at most)
   EXPECT_NEAR(static_cast<double>(last.cycle - first.cycle) / span_s, 1000.0, 50.0);
   EXPECT_GE(static_cast<double>(st.size()), 0.99 * static_cast<double>(last.cycle - first.cycle + 1));
+  // The live view: every 20th cycle (the shipped status_decimation), alone.
+  const auto live = cap.live_status();
+  EXPECT_GE(static_cast<double>(live.size()), 0.99 * static_cast<double>(last.cycle - first.cycle + 1) / 20.0);
+  for (const auto& s : live) EXPECT_EQ(s.msg.cycle % 20, 0) << s.msg.cycle;
   // Fields.
   bool saw_learning = false;
   bool saw_ebp_or_sn = false;

@@ -1,6 +1,7 @@
 #pragma once
-// Test-side LCM subscriber: collects the daemon's status, event and model
-// messages in memory from a background thread.
+// Test-side LCM subscriber: collects the daemon's per-cycle records (from the
+// batched trace channel), the decimated live status, events and models in
+// memory from a background thread.
 
 #include <lcm/lcm-cpp.hpp>
 
@@ -15,21 +16,22 @@
 #include "cncfnn_lcm/event_t.hpp"
 #include "cncfnn_lcm/model_t.hpp"
 #include "cncfnn_lcm/status_t.hpp"
+#include "cncfnn_lcm/trace_t.hpp"
 
 namespace cncfnn::test {
 
 struct TimedStatus {
   cncfnn_lcm::status_t msg;
   std::int64_t recv_ns;
-  int size_bytes;
+  int size_bytes;  ///< of the datagram that carried it (a trace batch, or one status)
 };
 
 class LcmCapture {
  public:
   explicit LcmCapture(const std::string& url) : lcm_(url) {
     if (!lcm_.good()) return;
-    auto* s = lcm_.subscribe("CNCFNN_STATUS", &LcmCapture::on_status, this);
-    s->setQueueCapacity(100000);
+    lcm_.subscribe("CNCFNN_TRACE", &LcmCapture::on_trace, this)->setQueueCapacity(100000);
+    lcm_.subscribe("CNCFNN_STATUS", &LcmCapture::on_status, this)->setQueueCapacity(100000);
     lcm_.subscribe("CNCFNN_EVENT", &LcmCapture::on_event, this)->setQueueCapacity(10000);
     lcm_.subscribe("CNCFNN_MODEL", &LcmCapture::on_model, this)->setQueueCapacity(1000);
     thread_ = std::thread([this] {
@@ -42,10 +44,15 @@ class LcmCapture {
   }
   [[nodiscard]] bool good() { return lcm_.good(); }
 
-  /// In the order of arrival.
+  /// Every cycle's record (unpacked from CNCFNN_TRACE), in the order of arrival.
   std::vector<TimedStatus> status() {
     const std::lock_guard<std::mutex> l(m_);
     return status_;
+  }
+  /// The decimated live view (CNCFNN_STATUS), in the order of arrival.
+  std::vector<TimedStatus> live_status() {
+    const std::lock_guard<std::mutex> l(m_);
+    return live_status_;
   }
   /// In the daemon's cycle order. UDP does not keep order: on a loaded host
   /// loopback datagrams can arrive swapped when the sender moves between CPUs
@@ -67,11 +74,19 @@ class LcmCapture {
   }
 
  private:
-  void on_status(const lcm::ReceiveBuffer* rb, const std::string&, const cncfnn_lcm::status_t* msg) {
+  static std::int64_t now_ns() {
     const auto now = std::chrono::steady_clock::now().time_since_epoch();
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(now).count();
+  }
+  void on_trace(const lcm::ReceiveBuffer* rb, const std::string&, const cncfnn_lcm::trace_t* msg) {
+    const std::int64_t t = now_ns();
     const std::lock_guard<std::mutex> l(m_);
-    status_.push_back({*msg, std::chrono::duration_cast<std::chrono::nanoseconds>(now).count(),
-                       static_cast<int>(rb->data_size)});
+    for (const auto& s : msg->records) status_.push_back({s, t, static_cast<int>(rb->data_size)});
+  }
+  void on_status(const lcm::ReceiveBuffer* rb, const std::string&, const cncfnn_lcm::status_t* msg) {
+    const std::int64_t t = now_ns();
+    const std::lock_guard<std::mutex> l(m_);
+    live_status_.push_back({*msg, t, static_cast<int>(rb->data_size)});
   }
   void on_event(const lcm::ReceiveBuffer*, const std::string&, const cncfnn_lcm::event_t* msg) {
     const std::lock_guard<std::mutex> l(m_);
@@ -87,6 +102,7 @@ class LcmCapture {
   std::thread thread_;
   std::mutex m_;
   std::vector<TimedStatus> status_;
+  std::vector<TimedStatus> live_status_;
   std::vector<cncfnn_lcm::event_t> events_;
   std::vector<cncfnn_lcm::model_t> models_;
 };
