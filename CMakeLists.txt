@@ -11,6 +11,8 @@ endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(Warnings)
+# Install layout (bin, share, etc, man); docs/install.md.
+include(GNUInstallDirs)
 
 option(CNCFNN_BUILD_TESTS "Build the tests" ON)
 option(CNCFNN_BUILD_BENCHMARKS "Build the benchmarks" ON)

@@ -28,7 +28,17 @@ add_library(cncfnn_sim STATIC
 )
 target_include_directories(cncfnn_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cncfnn_sim PUBLIC cncfnn_core cncfnn_config)
-target_compile_definitions(cncfnn_sim PRIVATE CNCFNN_SIM_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+# The materials data is found relative to the running executable (the install
+# layout's bindir -> datadir/cncfnn), so installed binaries never name the
+# source or build tree. The build tree gets copies at that relative place from
+# its executable folders: build/<area>/ and build/tests/<area>/.
+file(RELATIVE_PATH cncfnn_data_from_bin "${CMAKE_INSTALL_FULL_BINDIR}" "${CMAKE_INSTALL_FULL_DATADIR}/cncfnn")
+target_compile_definitions(cncfnn_sim PRIVATE CNCFNN_DATA_FROM_BIN="${cncfnn_data_from_bin}")
+foreach(exe_dir ${PROJECT_BINARY_DIR}/tools ${PROJECT_BINARY_DIR}/tests/sim)
+  get_filename_component(data_dir "${exe_dir}/${cncfnn_data_from_bin}" ABSOLUTE)
+  configure_file(data/materials.yaml ${data_dir}/materials.yaml COPYONLY)
+endforeach()
+install(FILES data/materials.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/cncfnn)
 cncfnn_set_warnings(cncfnn_sim)
 add_library(cncfnn_sim_two_link_robot STATIC two_link_robot.cpp)
 target_include_directories(cncfnn_sim_two_link_robot PUBLIC ${PROJECT_SOURCE_DIR})

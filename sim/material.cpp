@@ -1,11 +1,13 @@
 #include "sim/material.hpp"
 
+#include <filesystem>
 #include <stdexcept>
+#include <system_error>
 
 #include "config/yaml_reader.hpp"
 
-#ifndef CNCFNN_SIM_DATA_DIR
-#error "CNCFNN_SIM_DATA_DIR must be defined by the build"
+#ifndef CNCFNN_DATA_FROM_BIN
+#error "CNCFNN_DATA_FROM_BIN must be defined by the build"
 #endif
 
 namespace cncfnn::sim {
@@ -43,6 +45,14 @@ const MaterialCoefficients& find_material(const std::vector<MaterialCoefficients
   throw std::out_of_range("unknown material '" + name + "' (known: " + names + ")");
 }
 
-std::string default_materials_path() { return std::string(CNCFNN_SIM_DATA_DIR) + "/materials.yaml"; }
+std::string default_materials_path() {
+  // Relative to the running executable, never an absolute path of the build
+  // machine: /usr/bin/../share/cncfnn once installed, build/share/cncfnn in
+  // the build tree (sim/CMakeLists.txt lays the copies out).
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  const std::filesystem::path bin_dir = ec ? std::filesystem::current_path() : exe.parent_path();
+  return (bin_dir / CNCFNN_DATA_FROM_BIN / "materials.yaml").lexically_normal().string();
+}
 
 }  // namespace cncfnn::sim

@@ -1,6 +1,7 @@
 #pragma once
 // Workpiece materials as data: mechanistic (Altintas) cutting coefficients
-// read from sim/data/materials.yaml, each set with its source.
+// read from materials.yaml (sim/data/ in the source tree, installed to
+// <prefix>/share/cncfnn/), each set with its source.
 
 #include <string>
 #include <vector>
@@ -27,7 +28,9 @@ struct MaterialCoefficients {
 [[nodiscard]] const MaterialCoefficients& find_material(const std::vector<MaterialCoefficients>& materials,
                                                         const std::string& name);
 
-/// Path of the materials file in the source tree (compiled in).
+/// Path of the materials file: <directory of the running executable>/
+/// CNCFNN_DATA_FROM_BIN/materials.yaml, i.e. <prefix>/share/cncfnn when
+/// installed; the build tree holds copies at the same relative place.
 [[nodiscard]] std::string default_materials_path();
 
 }  // namespace cncfnn::sim
