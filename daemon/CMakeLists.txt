@@ -71,4 +71,29 @@ cncfnn_set_warnings(cncfnn_daemon)
 
 add_executable(cncfnnd main.cpp)
 target_link_libraries(cncfnnd PRIVATE cncfnn_daemon CLI11::CLI11)
+target_compile_definitions(cncfnnd PRIVATE CNCFNN_VERSION="${PROJECT_VERSION}")
 cncfnn_set_warnings(cncfnnd)
+install(TARGETS cncfnnd RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The LCM types as Java classes (lcm-spy decodes every field with them);
+# optional: only where javac and Debian's lcm.jar are present.
+find_package(Java 11 COMPONENTS Development QUIET)
+find_file(LCM_JAR lcm.jar PATHS /usr/share/java NO_DEFAULT_PATH)
+if(Java_FOUND AND LCM_JAR)
+  set(lcm_java_dir ${CMAKE_CURRENT_BINARY_DIR}/lcm-java)
+  set(lcm_jar ${CMAKE_CURRENT_BINARY_DIR}/cncfnn-lcmtypes.jar)
+  add_custom_command(
+    OUTPUT ${lcm_jar}
+    COMMAND ${CMAKE_COMMAND} -E rm -rf ${lcm_java_dir}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${lcm_java_dir}/src ${lcm_java_dir}/classes
+    COMMAND ${LCM_GEN} --java --jpath ${lcm_java_dir}/src ${lcm_sources}
+    # javac takes the generated folder's files through a shell glob.
+    COMMAND sh -c "'${Java_JAVAC_EXECUTABLE}' -nowarn --release 11 -cp '${LCM_JAR}' -d '${lcm_java_dir}/classes' '${lcm_java_dir}'/src/cncfnn_lcm/*.java"
+    COMMAND ${Java_JAR_EXECUTABLE} cf ${lcm_jar} -C ${lcm_java_dir}/classes .
+    DEPENDS ${lcm_sources}
+    COMMENT "lcm-gen --java, javac: cncfnn-lcmtypes.jar")
+  add_custom_target(cncfnn_lcmtypes_jar ALL DEPENDS ${lcm_jar})
+  install(FILES ${lcm_jar} DESTINATION ${CMAKE_INSTALL_DATADIR}/cncfnn)
+else()
+  message(STATUS "cncfnn: no javac or /usr/share/java/lcm.jar: the LCM types jar is not built")
+endif()

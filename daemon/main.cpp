@@ -15,7 +15,9 @@ int main(int argc, char** argv) {
   std::string config_path;
   DaemonOptions options;
   bool check_only = false;
-  app.add_option("-c,--config", config_path, "configuration file (YAML)")->required()->check(CLI::ExistingFile);
+  app.set_version_flag("--version", CNCFNN_VERSION);
+  // Also positional: `cncfnnd --check-config /etc/cncfnn/cncfnnd.yaml`.
+  app.add_option("config,-c,--config", config_path, "configuration file (YAML)")->required()->check(CLI::ExistingFile);
   app.add_option("--state-dir", options.state_dir, "directory of the persisted model (overrides state.directory)");
   app.add_option("--run-for-s", options.run_for_s, "stop by itself after this many seconds, as on SIGTERM")
       ->check(CLI::PositiveNumber);

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Builds the Java classes of cncfnn's LCM types (lcm-gen --java, javac, jar)
-# and starts lcm-spy with them, so every field of CNCFNN_STATUS, CNCFNN_EVENT
-# and CNCFNN_MODEL is decoded.
+# Builds the Java classes of cncfnn's LCM types (the CMake target
+# cncfnn_lcmtypes_jar: lcm-gen --java, javac, jar) and starts lcm-spy with
+# them, so every field of CNCFNN_STATUS, CNCFNN_EVENT and CNCFNN_MODEL is
+# decoded. Needs a configured build folder ($CNCFNN_BUILD_DIR, default build).
 #   scripts/lcm-spy.sh [--build-only] [--lcm-url=URL]
 # Needs a display (or Xvfb). Debian's lcm-spy needs libjchart2d-java and, on
 # Java 17, JDK_JAVA_OPTIONS=-XX:+IgnoreUnrecognizedVMOptions (its wrapper
@@ -17,17 +18,14 @@ for a in "$@"; do
     *) echo "usage: $0 [--build-only] [--lcm-url=URL]" >&2; exit 2 ;;
   esac
 done
-out=${CNCFNN_BUILD_DIR:-build}/lcm-java
-rm -rf "$out"
-mkdir -p "$out/src" "$out/classes"
-lcm-gen --java --jpath "$out/src" daemon/lcm/*.lcm
-javac -nowarn -cp /usr/share/java/lcm.jar -d "$out/classes" $(find "$out/src" -name '*.java')
-jar cf "$out/cncfnn_lcmtypes.jar" -C "$out/classes" .
-echo "lcm-spy: types jar $out/cncfnn_lcmtypes.jar ($(find "$out/classes" -name '*.class' | wc -l) classes)"
+build=${CNCFNN_BUILD_DIR:-build}
+cmake --build "$build" --target cncfnn_lcmtypes_jar
+jar="$build/daemon/cncfnn-lcmtypes.jar"
+echo "lcm-spy: types jar $jar ($(jar tf "$jar" | grep -c '\.class$') classes)"
 [ "$build_only" -eq 1 ] && exit 0
 if [ "$(id -u)" -eq 0 ] && ! ip route show | grep -q '^239.255.0.0/16'; then
   ip route replace 239.255.0.0/16 dev lo  # udpm needs a multicast route, even on loopback
 fi
-export CLASSPATH="$PWD/$out/cncfnn_lcmtypes.jar:/usr/share/java/lcm.jar:/usr/share/java/jchart2d.jar"
+export CLASSPATH="$(realpath "$jar"):/usr/share/java/lcm.jar:/usr/share/java/jchart2d.jar"
 export JDK_JAVA_OPTIONS="-XX:+IgnoreUnrecognizedVMOptions"
 exec lcm-spy --lcm-url="$url"

@@ -27,3 +27,9 @@ cncfnn_set_warnings(cncfnn-canpeer)
 add_executable(cncfnn-lcm2csv cncfnn_lcm2csv.cpp)
 target_link_libraries(cncfnn-lcm2csv PRIVATE cncfnn_lcmtypes cncfnn_sim)
 cncfnn_set_warnings(cncfnn-lcm2csv)
+
+foreach(tool fnnctl cncfnn-sim cncfnn-lcm2csv cncfnn-leeteng cncfnn-robot cncfnn-canpeer)
+  target_compile_definitions(${tool} PRIVATE CNCFNN_VERSION="${PROJECT_VERSION}")
+endforeach()
+install(TARGETS fnnctl cncfnn-sim cncfnn-lcm2csv cncfnn-leeteng cncfnn-robot cncfnn-canpeer
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -98,6 +98,7 @@ FaultWindow parse_fault(const std::string& spec) {
 
 int main(int argc, char** argv) {
   CLI::App app{"cncfnn CAN bus peer: dynamometer node and FANUC gateway with fault injection"};
+  app.set_version_flag("--version", CNCFNN_VERSION);
   cncfnn::sim::CanPeerConfig config;
   double duration_s = 0.0;
   std::vector<std::string> fault_specs;

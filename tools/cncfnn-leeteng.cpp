@@ -426,6 +426,7 @@ int run_gpm(const Settings& s) {
 
 int main(int argc, char** argv) {
   CLI::App app{"Reproduce Lee and Teng (FNN5, PI tuning from gain and phase margins)"};
+  app.set_version_flag("--version", CNCFNN_VERSION);
   Settings s;
   app.add_option("--out", s.out, "output directory")->capture_default_str();
   app.add_option("--epochs", s.epochs, "epochs for examples 2 and 3")->capture_default_str();

@@ -105,6 +105,7 @@ void write_plots(const std::filesystem::path& dir, const std::string& fig, const
 
 int main(int argc, char** argv) {
   CLI::App app{"Two-link robot: gradient vs robust law of Lin, Tsai and Liu (2001)"};
+  app.set_version_flag("--version", CNCFNN_VERSION);
   RobotExperimentConfig base;
   std::string out_dir;
   bool plots = true;

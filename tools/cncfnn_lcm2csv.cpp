@@ -4,6 +4,7 @@
 // position, cut depth) are written as nan; the raw resultant goes into fx_n
 // with fy_n = fz_n = 0, so the plot's raw resultant is the daemon's.
 //   cncfnn-lcm2csv LOG [OUT.csv]   (OUT defaults to standard output)
+#include <CLI/CLI.hpp>
 #include <lcm/lcm-cpp.hpp>
 
 #include <cinttypes>
@@ -28,18 +29,25 @@ const char* phase_name(int phase) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2 || argc > 3) {
-    std::fprintf(stderr, "usage: %s LOG [OUT.csv]\n", argv[0]);
-    return 2;
+  CLI::App app{"cncfnn-lcm2csv: LCM log of cncfnnd (CNCFNN_STATUS) -> cncfnn-sim trace CSV"};
+  app.set_version_flag("--version", CNCFNN_VERSION);
+  std::string log_path, out_path;
+  app.add_option("LOG", log_path, "LCM log file (lcm-logger)")->required();
+  app.add_option("OUT", out_path, "CSV file to write (default: standard output)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;  // usage errors: 2, as before
   }
-  lcm::LogFile log(argv[1], "r");
+  lcm::LogFile log(log_path, "r");
   if (!log.good()) {
-    std::fprintf(stderr, "cncfnn-lcm2csv: %s: cannot open as an LCM log\n", argv[1]);
+    std::fprintf(stderr, "cncfnn-lcm2csv: %s: cannot open as an LCM log\n", log_path.c_str());
     return 2;
   }
-  FILE* out = argc == 3 ? std::fopen(argv[2], "w") : stdout;
+  FILE* out = out_path.empty() ? stdout : std::fopen(out_path.c_str(), "w");
   if (out == nullptr) {
-    std::fprintf(stderr, "cncfnn-lcm2csv: %s: cannot create\n", argv[2]);
+    std::fprintf(stderr, "cncfnn-lcm2csv: %s: cannot create\n", out_path.c_str());
     return 2;
   }
   std::fprintf(out, "%s\n", cncfnn::sim::trace_csv_header().c_str());  // the simulator's columns: one plot script

@@ -103,6 +103,7 @@ std::string bound_markdown(const sim::Scenario& s, const std::vector<sim::RunSum
 int main(int argc, char** argv) {
   CLI::App app{"cncfnn-sim: closed-loop milling simulation (plant, instruments, FANUC, controller)"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", CNCFNN_VERSION);
   std::string materials = sim::default_materials_path();
   app.add_option("--materials", materials, "materials data file")->check(CLI::ExistingFile);
 

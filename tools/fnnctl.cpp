@@ -135,6 +135,7 @@ int cmd_rules(const std::string& file) {
 int main(int argc, char** argv) {
   CLI::App app{"fnnctl: create, evaluate and inspect cncfnn model files"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", CNCFNN_VERSION);
   std::string out, file;
   double error_range = 300.0, rate_range = 20000.0, output_gain = 0.5;
   std::string tnorm = "min";
