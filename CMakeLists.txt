@@ -27,6 +27,8 @@ add_subdirectory(sim)
 add_subdirectory(hal)
 add_subdirectory(daemon)
 add_subdirectory(tools)
+# Config, unit, system user, scenarios, docs, man pages and the .deb (CPack).
+add_subdirectory(packaging)
 
 if(CNCFNN_BUILD_TESTS)
   enable_testing()

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs every Debian 12 package cncfnn needs to build, test, benchmark and run.
+# Installs every Debian 12 package cncfnn needs to build, test, benchmark, run
+# and package (cpack -G DEB, lintian).
 # Idempotent: apt-get install of already-installed packages is a no-op.
 set -euo pipefail
 
@@ -14,6 +15,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libsystemd-dev systemd
   can-utils iproute2
+  dpkg-dev fakeroot lintian
   libfuzzylite-dev
   rt-tests
   gnuplot-nox
