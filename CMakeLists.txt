@@ -11,6 +11,8 @@ endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(Warnings)
+# Install layout (bin, share, etc, man); docs/install.md.
+include(GNUInstallDirs)
 
 option(CNCFNN_BUILD_TESTS "Build the tests" ON)
 option(CNCFNN_BUILD_BENCHMARKS "Build the benchmarks" ON)
@@ -25,6 +27,8 @@ add_subdirectory(sim)
 add_subdirectory(hal)
 add_subdirectory(daemon)
 add_subdirectory(tools)
+# Config, unit, system user, scenarios, docs, man pages and the .deb (CPack).
+add_subdirectory(packaging)
 
 if(CNCFNN_BUILD_TESTS)
   enable_testing()
