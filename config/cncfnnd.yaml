@@ -128,10 +128,12 @@ state:
   model_file: model.txt
   save_period_s: 60
 
-shutdown:                    # SIGTERM / SIGINT
+shutdown:                    # SIGTERM, SIGINT, SIGQUIT, SIGHUP, SIGUSR2, ... (docs/daemon.md)
   ramp_pct_per_s: 200
   target_pct: 0
   feed_hold: true
+  timeout_s: 5               # bound of the whole stop (under the unit's TimeoutStopSec=15s);
+                             # the ramp from override_max_pct + 0.5 s hold confirmation must fit
 
 logging:
   level: info                # trace | debug | info | warn | error

@@ -64,11 +64,19 @@ target_link_libraries(cncfnn_daemon_cycle PUBLIC cncfnn_daemon_rt cncfnn_daemon_
 cncfnn_set_warnings(cncfnn_daemon_cycle)
 
 # The daemon: wiring, service loop, persistence; and the executable.
-add_library(cncfnn_daemon STATIC daemon_app.cpp model_persistence.cpp)
+add_library(cncfnn_daemon STATIC
+  bounded_stop.cpp
+  daemon_app.cpp
+  model_persistence.cpp
+  signal_policy.cpp
+  start_plan.cpp
+  state_directory.cpp
+)
 target_include_directories(cncfnn_daemon PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cncfnn_daemon PUBLIC cncfnn_daemon_cycle cncfnn_daemon_service cncfnn_model_store cncfnn_sim)
 cncfnn_set_warnings(cncfnn_daemon)
 
 add_executable(cncfnnd main.cpp)
 target_link_libraries(cncfnnd PRIVATE cncfnn_daemon CLI11::CLI11)
+target_compile_definitions(cncfnnd PRIVATE CNCFNN_VERSION="${PROJECT_VERSION}")
 cncfnn_set_warnings(cncfnnd)

@@ -7,6 +7,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -19,6 +20,7 @@
 #include "core/learning_phase.hpp"
 #include "core/pi_feed_controller.hpp"
 #include "core/safety_supervisor.hpp"
+#include "daemon/bounded_stop.hpp"
 #include "daemon/daemon_cycle.hpp"
 #include "daemon/lcm_publisher.hpp"
 #include "daemon/model_mailbox.hpp"
@@ -26,6 +28,9 @@
 #include "daemon/monotonic_clock.hpp"
 #include "daemon/rt_loop.hpp"
 #include "daemon/sd_notifier.hpp"
+#include "daemon/signal_policy.hpp"
+#include "daemon/start_plan.hpp"
+#include "daemon/state_directory.hpp"
 #include "hal/backend_factory.hpp"
 #include "sim/scenario.hpp"
 
@@ -34,7 +39,12 @@ namespace cncfnn::daemon {
 namespace {
 
 std::shared_ptr<spdlog::logger> make_logger(const std::string& level) {
-  spdlog::init_thread_pool(8192, 1);
+  // The logging thread is created from the (already SCHED_OTHER) main thread
+  // and sets itself to SCHED_OTHER too: it must never compete with the loop.
+  spdlog::init_thread_pool(8192, 1, [] {
+    (void)make_thread_normal();
+    (void)set_thread_name(kLogThreadName);
+  });
   auto sink = std::make_shared<spdlog::sinks::stdout_sink_mt>();
   auto logger = std::make_shared<spdlog::async_logger>("cncfnnd", sink, spdlog::thread_pool(),
                                                        spdlog::async_overflow_policy::overrun_oldest);
@@ -42,59 +52,6 @@ std::shared_ptr<spdlog::logger> make_logger(const std::string& level) {
   logger->set_level(spdlog::level::from_str(level));
   logger->flush_on(spdlog::level::warn);
   return logger;
-}
-
-hal::BackendConfig backend_config(const DaemonConfig& c) {
-  hal::BackendConfig b;
-  if (c.hal.force_source == ForceBackend::kSocketCan) {
-    b.force = hal::SocketCanForceConfig{c.hal.can};
-  } else {
-    b.force = c.simulation.injection;
-  }
-  if (c.hal.cnc == CncBackend::kSocketCan) {
-    b.cnc = hal::SocketCanCncConfig{c.hal.can};
-  } else {
-    b.cnc = hal::SimFanucConfig{};
-  }
-  if (c.hal.force_source == ForceBackend::kSocketCan && c.hal.cnc == CncBackend::kSocketCan) return b;
-  const sim::Scenario scenario =
-      c.simulation.scenario == "default" ? sim::default_scenario() : sim::load_scenario(c.simulation.scenario);
-  b.machine.machine = scenario.machine;
-  b.machine.seed = c.simulation.seed;
-  b.machine.repeat = c.simulation.repeat;
-  b.machine.restart_pause_s = c.simulation.restart_pause_s;
-  // The conditioner's tooth period must be the machine's.
-  const auto& m = scenario.machine;
-  if (std::abs(m.spindle_rpm - c.conditioning.spindle_rpm) > 1e-9 || m.tool.teeth != c.conditioning.teeth) {
-    throw config::ConfigError(std::vector<config::ConfigProblem>{config::ConfigProblem{
-        c.source_file, 0, 0,
-        "conditioning.spindle_rpm/teeth = " + config::format_number(c.conditioning.spindle_rpm) + "/" +
-            std::to_string(c.conditioning.teeth) + ": must match the simulated machine (" +
-            config::format_number(m.spindle_rpm) + " rpm, " + std::to_string(m.tool.teeth) + " teeth)"}});
-  }
-  return b;
-}
-
-std::unique_ptr<core::FeedController> make_controller(const DaemonConfig& c) {
-  switch (c.controller.kind) {
-    case ControllerKind::kFnn:
-    case ControllerKind::kFuzzy:
-      return std::make_unique<core::FnnFeedController>(c.controller.fnn);
-    case ControllerKind::kPi: {
-      core::PiFeedControllerConfig pi;
-      pi.kp_pct_per_n = c.controller.pi.kp_pct_per_n;
-      pi.ki_pct_per_n_s = c.controller.pi.ki_pct_per_n_s;
-      pi.min_override_pct = c.supervisor.override_min_pct;
-      pi.max_override_pct = c.supervisor.override_max_pct;
-      return std::make_unique<core::PiFeedController>(pi);
-    }
-    case ControllerKind::kConstant: {
-      core::ConstantFeedControllerConfig k;
-      k.override_pct = c.controller.constant.override_pct;
-      return std::make_unique<core::ConstantFeedController>(k);
-    }
-  }
-  throw std::logic_error("unknown controller kind");
 }
 
 cncfnn_lcm::model_t to_lcm_model(const core::FnnParams& p, const core::LearnerState& l, std::int64_t t_ns,
@@ -177,9 +134,13 @@ int run(const DaemonConfig& cfg, const DaemonOptions& opt, spdlog::logger& log) 
   const std::string state_dir = opt.state_dir.value_or(cfg.state.directory);
   const std::filesystem::path model_path = std::filesystem::path(state_dir) / cfg.state.model_file;
 
-  // 1. Everything that can fail on bad input, before any hardware is touched.
-  hal::BackendConfig bcfg = backend_config(cfg);
-  std::unique_ptr<core::FeedController> controller = make_controller(cfg);
+  // 1. Everything that can fail on bad input, before any hardware is touched:
+  // the config (the same checks as --check-config), then the state directory.
+  StartPlan plan = plan_start(cfg);
+  const hal::BackendConfig& bcfg = plan.backends;
+  std::unique_ptr<core::FeedController> controller = std::move(plan.controller);
+  check_state_directory_writable(state_dir);
+  const StateDirectoryLock state_lock(state_dir);
   auto* fnn = dynamic_cast<core::FnnFeedController*>(controller.get());
   std::optional<ModelPersistence> persist;
   std::unique_ptr<ModelMailbox> mailbox;
@@ -251,34 +212,51 @@ int run(const DaemonConfig& cfg, const DaemonOptions& opt, spdlog::logger& log) 
   SdNotifier notifier;
   notifier.ready("running");
 
-  // 3. Service loop: drain, publish, log, watchdog, persist; wait for a signal.
-  sigset_t set;
-  sigemptyset(&set);
-  sigaddset(&set, SIGTERM);
-  sigaddset(&set, SIGINT);
+  // 3. Service loop: drain, publish, log, watchdog, persist; take signals.
+  const sigset_t handled = handled_signals();
   const timespec tick{0, 1'000'000};
   const std::int64_t t_start = monotonic_ns();
   std::int64_t next_status_ns = t_start + kNsPerS;
   std::int64_t next_model_ns = t_start;
   std::int64_t next_save_ns = t_start + static_cast<std::int64_t>(cfg.state.save_period_s * 1e9);
-  std::int64_t stop_requested_ns = -1;
+  int stop_signal = 0;  // > 0: the signal that asked for the stop
+  bool stop_requested = false;
+  bool save_now = false;
   TelemetryRecord last{};
   std::uint64_t records = 0;
   std::uint64_t events_seen = 0;
   const char* controller_name = to_string(cfg.controller.kind);
-  for (;;) {
-    siginfo_t info{};
-    const int sig = sigtimedwait(&set, &info, &tick);
-    const std::int64_t now = monotonic_ns();
-    const bool timed_out = opt.run_for_s && now - t_start >= static_cast<std::int64_t>(*opt.run_for_s * 1e9);
-    if ((sig == SIGTERM || sig == SIGINT || timed_out) && stop_requested_ns < 0) {
-      log.info("{}: bringing the cut to a safe state (ramp to {}%{}), then saving the model",
-               sig > 0 ? strsignal(sig) : "run time over", cfg.shutdown.target_pct,
-               cfg.shutdown.feed_hold ? " and feed hold" : "");
-      notifier.stopping();
-      loop.request_stop();
-      stop_requested_ns = now;
+  auto take_signal = [&](int sig) {
+    switch (signal_action(sig)) {
+      case SignalAction::kSafeStop:
+        if (stop_requested) {
+          log.info("{}: already stopping", signal_name(sig));
+        } else {
+          stop_requested = true;
+          stop_signal = sig;
+        }
+        break;
+      case SignalAction::kSaveNow:
+        if (mailbox) {
+          log.info("{}: saving the model at the next snapshot, running on", signal_name(sig));
+          save_now = true;
+        } else {
+          log.info("{}: controller {} has no model to save, running on", signal_name(sig), controller_name);
+        }
+        break;
+      case SignalAction::kIgnore:
+        log.warn("{} ignored: stopping the process would freeze the loop mid-cut", signal_name(sig));
+        break;
+      case SignalAction::kDefault:
+        break;
     }
+  };
+  // One service tick: waits up to 1 ms for a signal, then the service duties.
+  auto service_tick = [&] {
+    siginfo_t info{};
+    const int sig = sigtimedwait(&handled, &info, &tick);
+    if (sig > 0) take_signal(sig);
+    const std::int64_t now = monotonic_ns();
     TelemetryRecord r;
     while (telemetry.try_pop(r)) {
       if (r.cycle % cfg.telemetry.status_decimation == 0) lcm.publish(r, telemetry.dropped());
@@ -296,14 +274,15 @@ int run(const DaemonConfig& cfg, const DaemonOptions& opt, spdlog::logger& log) 
     if (mailbox) {
       if (const ModelSnapshot* s = mailbox->try_read()) {
         lcm.publish(to_lcm_model(s->params, s->learner, s->t_ns, controller_name));
-        if (now >= next_save_ns) {
+        if (now >= next_save_ns || save_now) {
           core::FnnModel m{persist->shape, s->params, persist->we_initial, s->learner, {s->covariance}};
           try {
             config::save_model_atomic(persist->file, m);
-            log.info("model saved to {}", persist->file.string());
+            log.info("model saved to {}{}", persist->file.string(), save_now ? " (on request)" : "");
           } catch (const std::exception& ex) {
             log.error("{}", ex.what());
           }
+          save_now = false;
           next_save_ns = now + static_cast<std::int64_t>(cfg.state.save_period_s * 1e9);
         }
         mailbox->release();
@@ -320,24 +299,48 @@ int run(const DaemonConfig& cfg, const DaemonOptions& opt, spdlog::logger& log) 
       notifier.status(line);
       next_status_ns = now + kNsPerS;
     }
-    if (stop_requested_ns >= 0 && loop.finished()) break;
-    if (stop_requested_ns >= 0 && now - stop_requested_ns > 10 * kNsPerS) {
-      log.error("the loop did not reach the safe state within 10 s; stopping it");
-      break;
+  };
+  while (!stop_requested) {
+    service_tick();
+    if (opt.run_for_s && monotonic_ns() - t_start >= static_cast<std::int64_t>(*opt.run_for_s * 1e9)) {
+      stop_requested = true;
     }
   }
-  loop.join();
+  const std::string why = stop_signal == SIGHUP ? "SIGHUP (reload is not implemented yet: a safe stop)"
+                          : stop_signal > 0    ? std::string(signal_name(stop_signal))
+                                               : std::string("run time over");
+  log.info("{}: bringing the cut to a safe state (ramp to {}%{}, within {} s), then saving the model", why,
+           cfg.shutdown.target_pct, cfg.shutdown.feed_hold ? " and feed hold" : "", cfg.shutdown.timeout_s);
+  notifier.stopping();
+  loop.request_stop();
+  // Bounded: hard stop (feed hold at once) and then the end of the loop at
+  // shutdown.timeout_s; the service duties (watchdog, telemetry) go on meanwhile.
+  const StopEnd stop_end = await_stop(loop, monotonic_ns(), stop_bound(cfg.shutdown), service_tick);
+  if (stop_end == StopEnd::kStuck) {
+    // A cycle blocked past the bound: its objects cannot be freed under it,
+    // nor the live model read. The last periodic save stands.
+    log.error("the real-time thread did not end within shutdown.timeout_s = {} s + 1 s; exiting without the "
+              "final save", cfg.shutdown.timeout_s);
+    log.flush();
+    std::_Exit(kExitFailure);
+  }
+  if (stop_end != StopEnd::kRamped) {
+    log.error("the stop ramp did not reach the safe state within shutdown.timeout_s = {} s: feed hold commanded "
+              "at once ({})", cfg.shutdown.timeout_s, to_string(stop_end));
+  }
 
   // 4. Safe state reached (or forced): release the hardware, persist the model.
   const bool safe = cycle.counters().safe.load();
   hw.cnc->deactivate();
   hw.force->deactivate();
+  int rc = kExitOk;
   if (fnn != nullptr) {
     try {
       config::save_model_atomic(model_path, fnn->model());
       log.info("model saved to {}", model_path.string());
     } catch (const std::exception& ex) {
-      log.error("{}", ex.what());
+      log.error("final model save failed (exit code {}): {}", kExitSaveFailed, ex.what());
+      rc = kExitSaveFailed;
     }
   }
   const LatencyHistogram& h = loop.latency();
@@ -348,18 +351,10 @@ int run(const DaemonConfig& cfg, const DaemonOptions& opt, spdlog::logger& log) 
            static_cast<double>(h.max_ns()) / 1000.0, telemetry.dropped(), events_seen,
            cycle.counters().reverts.load());
   if (opt.latency_report) write_latency_report(*opt.latency_report, loop, thread_report);
-  return kExitOk;
+  return rc;
 }
 
 }  // namespace
-
-void block_termination_signals() {
-  sigset_t set;
-  sigemptyset(&set);
-  sigaddset(&set, SIGTERM);
-  sigaddset(&set, SIGINT);
-  pthread_sigmask(SIG_BLOCK, &set, nullptr);
-}
 
 int run_daemon(const DaemonConfig& config, const DaemonOptions& options) {
   auto logger = make_logger(config.log_level);

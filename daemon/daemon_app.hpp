@@ -2,7 +2,7 @@
 // cncfnnd as a whole: builds everything from the config (before any
 // hardware is touched), runs the real-time loop and the service thread
 // (telemetry, logging, systemd, persistence), and brings the cut to a safe
-// state on SIGTERM/SIGINT.
+// state, within shutdown.timeout_s, on a stop signal (daemon/signal_policy.hpp).
 
 #include <optional>
 #include <string>
@@ -19,14 +19,12 @@ struct DaemonOptions {
 
 /// Exit codes.
 inline constexpr int kExitOk = 0;
-inline constexpr int kExitFailure = 1;  ///< start-up failed (backend, LCM, refused RT)
-inline constexpr int kExitConfig = 2;   ///< invalid configuration
+inline constexpr int kExitFailure = 1;     ///< start-up failed (state directory, lock, backend, LCM, refused RT)
+inline constexpr int kExitConfig = 2;      ///< invalid configuration
+inline constexpr int kExitSaveFailed = 3;  ///< stopped (safe stop done) but the final model save failed
 
-/// Blocks SIGTERM/SIGINT in the calling thread; call first in main(), before
-/// any thread exists, so that only the service loop receives them.
-void block_termination_signals();
-
-/// Runs until SIGTERM/SIGINT (or run_for_s); returns the exit code.
+/// Runs until a stop signal (or run_for_s); returns the exit code. Call
+/// block_handled_signals() and make_thread_normal() first, in main().
 [[nodiscard]] int run_daemon(const DaemonConfig& config, const DaemonOptions& options);
 
 }  // namespace cncfnn::daemon

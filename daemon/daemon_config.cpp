@@ -1,5 +1,7 @@
 #include "daemon/daemon_config.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <stdexcept>
 
@@ -257,6 +259,28 @@ void read_shutdown(ConfigNode n, ShutdownConfig& c) {
   c.ramp_pct_per_s = n.get<double>("ramp_pct_per_s", Range::open_closed(0.0, 1e6));
   c.target_pct = n.get<double>("target_pct", 0.0, 254.0);
   c.feed_hold = n.get<bool>("feed_hold");
+  c.timeout_s = n.get<double>("timeout_s", Range::open_closed(0.0, 3600.0));
+}
+
+// The ramp from the highest override the supervisor allows, plus the wait for
+// the feed-hold confirmation, must fit in the stop bound: past it the loop
+// cuts to feed hold without the ramp.
+void check_stop_fits_bound(ConfigNode n, const ShutdownConfig& s, const core::SafetySupervisorConfig& sup) {
+  if (s.ramp_pct_per_s <= 0.0 || s.timeout_s <= 0.0) return;  // already rejected
+  const double ramp_s = std::max(0.0, sup.override_max_pct - s.target_pct) / s.ramp_pct_per_s;
+  const double hold_s = s.feed_hold ? kShutdownHoldConfirmS : 0.0;
+  if (ramp_s + hold_s <= s.timeout_s) return;
+  n.fail("ramp_pct_per_s",
+         "the stop ramp from supervisor.override_max_pct = " + config::format_number(sup.override_max_pct) +
+             " to shutdown.target_pct = " + config::format_number(s.target_pct) + " takes " +
+             config::format_number(ramp_s) + " s" +
+             (s.feed_hold ? " + " + config::format_number(hold_s) + " s feed-hold confirmation" : std::string()) +
+             ", more than shutdown.timeout_s = " + config::format_number(s.timeout_s) +
+             " s; needs ramp_pct_per_s >= " +
+             config::format_number(std::ceil(10.0 * std::max(0.0, sup.override_max_pct - s.target_pct) /
+                                             std::max(1e-9, s.timeout_s - hold_s)) /
+                                   10.0) +
+             " or a longer timeout_s");
 }
 
 DaemonConfig read_all(config::YamlReader& reader) {
@@ -273,6 +297,7 @@ DaemonConfig read_all(config::YamlReader& reader) {
   read_telemetry(root.child("telemetry"), c.telemetry);
   read_state(root.child("state"), c.state);
   read_shutdown(root.child("shutdown"), c.shutdown);
+  check_stop_fits_bound(root.child("shutdown"), c.shutdown, c.supervisor);
   c.log_level = root.child("logging").get_enum<std::string>(
       "level", {{"trace", "trace"}, {"debug", "debug"}, {"info", "info"}, {"warn", "warn"}, {"error", "error"}});
   // A rejected value reads back as 0: check the multiple only on valid ones.

@@ -92,10 +92,16 @@ struct StateConfig {
   double save_period_s = 60.0;  ///< periodic atomic save while running
 };
 
+/// How long the stop waits for the CNC to confirm the feed hold.
+inline constexpr double kShutdownHoldConfirmS = 0.5;
+
 struct ShutdownConfig {
-  double ramp_pct_per_s = 200.0;  ///< override ramp on SIGTERM/SIGINT
+  double ramp_pct_per_s = 200.0;  ///< override ramp on a stop signal
   double target_pct = 0.0;        ///< ramp down to this override
   bool feed_hold = true;          ///< then feed hold
+  /// Bound of the whole stop: at timeout_s - kShutdownHoldConfirmS the loop
+  /// commands feed hold at once; at timeout_s it is ended, confirmed or not.
+  double timeout_s = 5.0;
 };
 
 struct DaemonConfig {

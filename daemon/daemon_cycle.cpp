@@ -22,8 +22,6 @@ core::ForceConditionerConfig conditioner_config(const ConditioningConfig& c, cor
 }
 
 constexpr double kNsToS = 1e-9;
-// How long the shutdown waits for the CNC to confirm the feed hold.
-constexpr double kShutdownHoldTimeoutS = 0.5;
 
 }  // namespace
 
@@ -97,8 +95,8 @@ void DaemonCycle::emit_events(const core::SupervisorCommand& cmd, const CycleCon
   }
 }
 
-bool DaemonCycle::shutdown_step(hal::OverrideCommand& out, const core::SupervisorCommand& cmd,
-                                double dt_s) noexcept {
+bool DaemonCycle::shutdown_step(hal::OverrideCommand& out, const core::SupervisorCommand& cmd, double dt_s,
+                                bool hard_stop) noexcept {
   if (!stopping_) {
     stopping_ = true;
     stop_override_pct_ = cmd.override_unquantised_pct;
@@ -106,6 +104,12 @@ bool DaemonCycle::shutdown_step(hal::OverrideCommand& out, const core::Superviso
   }
   if (!cnc_state_.cycle_running) return true;  // nothing is moving: already safe
   const double target = config_.shutdown.target_pct;
+  if (hard_stop) {  // the stop bound is reached: no more ramp, feed hold now
+    stop_override_pct_ = std::min(stop_override_pct_, target);
+    out.override_pct = static_cast<std::int32_t>(std::lround(std::min(stop_override_pct_, cmd.override_unquantised_pct)));
+    out.feed_hold = true;
+    return cnc_state_.feed_hold;
+  }
   stop_override_pct_ = std::max(target, stop_override_pct_ - config_.shutdown.ramp_pct_per_s * dt_s);
   // Never above what the supervisor allows this cycle.
   const double pct = std::min(stop_override_pct_, cmd.override_unquantised_pct);
@@ -116,7 +120,7 @@ bool DaemonCycle::shutdown_step(hal::OverrideCommand& out, const core::Superviso
   }
   out.feed_hold = true;
   stop_hold_s_ += dt_s;
-  return cnc_state_.feed_hold || stop_hold_s_ >= kShutdownHoldTimeoutS;
+  return cnc_state_.feed_hold || stop_hold_s_ >= kShutdownHoldConfirmS;
 }
 
 void DaemonCycle::maybe_checkpoint(const core::SupervisorCommand& cmd, double dt_s) noexcept {
@@ -224,7 +228,7 @@ bool DaemonCycle::run_cycle(const CycleContext& ctx) noexcept {
   hal::OverrideCommand out{cmd.override_pct, cmd.feed_hold};
   bool safe = false;
   if (ctx.stopping) {
-    safe = shutdown_step(out, cmd, dt_s);
+    safe = shutdown_step(out, cmd, dt_s, ctx.hard_stop);
     out.feed_hold = out.feed_hold || cmd.feed_hold;
   }
   (void)wiring_.cnc.write(now, out);

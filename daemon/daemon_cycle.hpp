@@ -61,7 +61,8 @@ class DaemonCycle final : public RtCycle {
   };
   BlockStats condition(const hal::ForceBlock& block, std::int64_t now_ns) noexcept;
   void emit_events(const core::SupervisorCommand& cmd, const CycleContext& ctx) noexcept;
-  bool shutdown_step(hal::OverrideCommand& out, const core::SupervisorCommand& cmd, double dt_s) noexcept;
+  bool shutdown_step(hal::OverrideCommand& out, const core::SupervisorCommand& cmd, double dt_s,
+                     bool hard_stop) noexcept;
   void maybe_checkpoint(const core::SupervisorCommand& cmd, double dt_s) noexcept;
   void maybe_snapshot(std::int64_t now_ns) noexcept;
 

@@ -6,12 +6,20 @@
 #include "config/config_error.hpp"
 #include "daemon/daemon_app.hpp"
 #include "daemon/daemon_config.hpp"
+#include "daemon/rt_setup.hpp"
+#include "daemon/signal_policy.hpp"
+#include "daemon/start_plan.hpp"
 
 int main(int argc, char** argv) {
   using namespace cncfnn::daemon;
-  block_termination_signals();
+  // Before any thread exists, so that every later thread inherits both: only
+  // the loop thread raises itself to SCHED_FIFO, and only the service loop
+  // takes the signals.
+  (void)make_thread_normal();
+  block_handled_signals();
 
   CLI::App app{"cncfnnd: adaptive feed-rate control (Zhou FNN) with a hard-real-time loop"};
+  app.set_version_flag("--version", std::string("cncfnnd ") + CNCFNN_VERSION);
   std::string config_path;
   DaemonOptions options;
   bool check_only = false;
@@ -20,7 +28,7 @@ int main(int argc, char** argv) {
   app.add_option("--run-for-s", options.run_for_s, "stop by itself after this many seconds, as on SIGTERM")
       ->check(CLI::PositiveNumber);
   app.add_option("--latency-report", options.latency_report, "write the wake-up latency summary to this file");
-  app.add_flag("--check-config", check_only, "validate the configuration and exit");
+  app.add_flag("--check-config", check_only, "validate the configuration as the start does, and exit");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -31,6 +39,7 @@ int main(int argc, char** argv) {
   DaemonConfig config;
   try {
     config = load_daemon_config(config_path);
+    if (check_only) (void)plan_start(config);  // the start's own checks
   } catch (const cncfnn::config::ConfigError& e) {
     std::cerr << "cncfnnd: invalid configuration: " << e.what() << "\n";
     return kExitConfig;

@@ -35,6 +35,7 @@ void RtLoop::join() {
 }
 
 void RtLoop::thread_main() noexcept {
+  set_thread_name(kRtThreadName);  // tells the loop from the other threads (ps -L, /proc/PID/task/*/comm)
   apply_thread_rt(settings_, report_);
   // Wait for start() to decide whether we may run (a required RT that was not
   // granted aborts here, before any cycle touches the hardware).
@@ -56,6 +57,7 @@ void RtLoop::thread_main() noexcept {
     latency_->record(ctx.wake.latency_ns);
     ctx.overruns = timer.overruns();
     ctx.stopping = stop_.load(std::memory_order_acquire);
+    ctx.hard_stop = hard_stop_.load(std::memory_order_acquire);
     const bool keep = cycle_.run_cycle(ctx);
     overruns_.store(timer.overruns(), std::memory_order_relaxed);
     cycles_.fetch_add(1, std::memory_order_relaxed);

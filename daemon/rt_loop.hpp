@@ -19,6 +19,7 @@ struct CycleContext {
   std::uint64_t cycle = 0;     ///< 0 for the first cycle
   std::uint64_t overruns = 0;  ///< total so far
   bool stopping = false;       ///< a stop was requested: bring the cut to a safe state
+  bool hard_stop = false;      ///< the stop bound is reached: the safe state at once, no ramp
 };
 
 /// One period's work. Runs on the real-time thread: no allocation, no lock,
@@ -42,7 +43,14 @@ class RtLoop {
   /// settings require RT and it was not granted.
   RtReport start();
   void request_stop() noexcept { stop_.store(true, std::memory_order_release); }
-  /// Waits for the loop to end (after request_stop, once the cycle says safe).
+  /// Stop without the ramp: from the next cycle on, the cycle is told to reach the safe state at once.
+  void request_hard_stop() noexcept {
+    hard_stop_.store(true, std::memory_order_release);
+    stop_.store(true, std::memory_order_release);
+  }
+  /// Ends the loop after the cycle in progress, safe or not (the stop bound is over).
+  void abandon() noexcept { abort_.store(true, std::memory_order_release); }
+  /// Waits for the loop to end (after request_stop, once the cycle says safe, or after abandon()).
   void join();
 
   [[nodiscard]] bool finished() const noexcept { return finished_.load(std::memory_order_acquire); }
@@ -63,6 +71,7 @@ class RtLoop {
   std::atomic<bool> setup_done_{false};
   std::atomic<bool> abort_{false};
   std::atomic<bool> stop_{false};
+  std::atomic<bool> hard_stop_{false};
   std::atomic<bool> finished_{false};
   std::atomic<std::uint64_t> cycles_{0};
   std::atomic<std::uint64_t> overruns_{0};

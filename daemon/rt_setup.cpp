@@ -22,6 +22,14 @@ void add_problem(RtReport& r, const std::string& what) {
 
 }  // namespace
 
+bool set_thread_name(const char* name) noexcept { return pthread_setname_np(pthread_self(), name) == 0; }
+
+int make_thread_normal() noexcept {
+  sched_param sp{};
+  sp.sched_priority = 0;
+  return pthread_setschedparam(pthread_self(), SCHED_OTHER, &sp);
+}
+
 void apply_process_rt(const RtSettings& s, RtReport& report) {
   if (!s.enabled) return;
   mallopt(M_TRIM_THRESHOLD, -1);

@@ -34,6 +34,18 @@ class RtUnavailable : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// Thread names (15 characters at most): the loop, and the threads that must never compete with it.
+inline constexpr const char* kRtThreadName = "cncfnnd-rt";
+inline constexpr const char* kLogThreadName = "cncfnnd-log";
+
+/// Names the calling thread (pthread_setname_np); false if refused.
+bool set_thread_name(const char* name) noexcept;
+/// Puts the calling thread under SCHED_OTHER (priority 0) whatever it
+/// inherited: started under `chrt -f`, or a unit with CPUSchedulingPolicy,
+/// the service and logging threads would otherwise compete with the loop.
+/// Lowering needs no privilege; returns the errno-style code (0 = done).
+int make_thread_normal() noexcept;
+
 /// Process-wide part, before any thread starts: mlockall and malloc tuning
 /// (no trimming, no mmap'ed chunks, so that freed memory stays locked).
 void apply_process_rt(const RtSettings& s, RtReport& report);

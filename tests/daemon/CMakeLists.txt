@@ -30,3 +30,10 @@ cncfnn_add_test(test_daemon_cycle_can_link SOURCES daemon_cycle_can_link_test.cp
 target_compile_definitions(test_daemon_cycle_can_link PRIVATE CNCFNN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 cncfnn_add_test(test_daemon_cycle_snapshot SOURCES daemon_cycle_snapshot_test.cpp LIBS cncfnn_daemon_cycle cncfnn_sim)
 target_compile_definitions(test_daemon_cycle_snapshot PRIVATE CNCFNN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+cncfnn_add_test(test_bounded_stop SOURCES bounded_stop_test.cpp LIBS cncfnn_daemon)
+target_compile_definitions(test_bounded_stop PRIVATE CNCFNN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+cncfnn_add_test(test_daemon_lifecycle SOURCES daemon_lifecycle_test.cpp
+  LIBS cncfnn_model_store cncfnn_core Threads::Threads LABELS integration)
+target_compile_definitions(test_daemon_lifecycle PRIVATE
+  CNCFNN_SOURCE_DIR="${PROJECT_SOURCE_DIR}" CNCFNND_PATH="$<TARGET_FILE:cncfnnd>" CNCFNN_VERSION="${PROJECT_VERSION}")
+add_dependencies(test_daemon_lifecycle cncfnnd)

@@ -53,6 +53,30 @@ TEST(DaemonConfig, ShippedExampleLoadsWithItsValues) {
   EXPECT_EQ(r.simulation.scenario, "/etc/scenarios/x.yaml");
 }
 
+// A stop ramp that cannot end within the stop bound would be cut short by the
+// hard stop on every stop: rejected at load, naming the keys, values and limit.
+TEST(DaemonConfig, StopRampThatCannotFinishWithinTheStopBoundIsRejected) {
+  const std::string slow = replace_once(shipped_config(), "  ramp_pct_per_s: 200", "  ramp_pct_per_s: 1");
+  const std::string e = load_error(slow);
+  EXPECT_NE(e.find("cncfnnd.yaml:"), std::string::npos) << e;
+  EXPECT_NE(e.find("shutdown.ramp_pct_per_s = 1: the stop ramp from supervisor.override_max_pct = 150 to "
+                   "shutdown.target_pct = 0 takes 150 s + 0.5 s feed-hold confirmation, more than "
+                   "shutdown.timeout_s = 5 s; needs ramp_pct_per_s >= 33.4 or a longer timeout_s"),
+            std::string::npos)
+      << e;
+  // The same ramp with a bound that holds it loads.
+  EXPECT_EQ(load_error(replace_once(slow, "  timeout_s: 5", "  timeout_s: 151")), "");
+  // Without feed hold only the ramp counts: 150 % at 30 %/s = 5 s fits 5 s.
+  std::string no_hold = replace_once(shipped_config(), "  ramp_pct_per_s: 200", "  ramp_pct_per_s: 30");
+  EXPECT_NE(load_error(no_hold).find("takes 5 s + 0.5 s"), std::string::npos);
+  no_hold = replace_once(no_hold, "  feed_hold: true", "  feed_hold: false");
+  EXPECT_EQ(load_error(no_hold), "");
+  // The bound itself is range-checked.
+  EXPECT_NE(load_error(replace_once(shipped_config(), "  timeout_s: 5", "  timeout_s: 0"))
+                .find("shutdown.timeout_s = 0: must be in (0, 3600]"),
+            std::string::npos);
+}
+
 TEST(DaemonConfig, FuzzyIsTheFnnWithoutLearning) {
   const DaemonConfig c = load_daemon_config_from_string(
       replace_once(shipped_config(), "type: fnn", "type: fuzzy"), "cncfnnd.yaml");

@@ -4,6 +4,7 @@
 
 #include <signal.h>
 #include <fcntl.h>
+#include <sched.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -23,8 +24,9 @@ namespace cncfnn::test {
 
 class DaemonProcess {
  public:
+  /// fifo_priority > 0: started under SCHED_FIFO at that priority, as `chrt -f N cncfnnd ...`.
   DaemonProcess(const std::vector<std::string>& args, const std::filesystem::path& log,
-                const std::vector<std::string>& extra_env = {})
+                const std::vector<std::string>& extra_env = {}, int fifo_priority = 0)
       : log_(log) {
     std::vector<std::string> argv_s = {CNCFNND_PATH};
     argv_s.insert(argv_s.end(), args.begin(), args.end());
@@ -41,7 +43,17 @@ class DaemonProcess {
     posix_spawn_file_actions_init(&fa);
     posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     posix_spawn_file_actions_adddup2(&fa, 1, 2);
-    if (posix_spawn(&pid_, argv[0], &fa, nullptr, argv.data(), envp.data()) != 0) pid_ = -1;
+    posix_spawnattr_t attr;
+    posix_spawnattr_init(&attr);
+    if (fifo_priority > 0) {
+      sched_param sp{};
+      sp.sched_priority = fifo_priority;
+      posix_spawnattr_setschedpolicy(&attr, SCHED_FIFO);
+      posix_spawnattr_setschedparam(&attr, &sp);
+      posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSCHEDULER);
+    }
+    if (posix_spawn(&pid_, argv[0], &fa, &attr, argv.data(), envp.data()) != 0) pid_ = -1;
+    posix_spawnattr_destroy(&attr);
     posix_spawn_file_actions_destroy(&fa);
   }
   ~DaemonProcess() {
