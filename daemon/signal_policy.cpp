@@ -24,6 +24,7 @@ SignalAction signal_action(int sig) noexcept {
     case SIGXFSZ:  // from our own write past RLIMIT_FSIZE: blocked, so the write fails with EFBIG
     case SIGPWR:
     case SIGSTKFLT:
+    case SIGIO:  // SIGPOLL: we set no O_ASYNC, so only a kill(2) sends it
     // The fault signals: a real fault is delivered by the kernel even while
     // blocked (the process dies as before, nothing to save safely); blocking
     // them only takes those a user sends with kill(2) as a safe stop.

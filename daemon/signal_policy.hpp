@@ -15,7 +15,7 @@ enum class SignalAction {
 };
 
 /// The action for `sig` (SIGINT, SIGTERM, SIGQUIT, SIGHUP, SIGUSR2, SIGALRM,
-/// SIGVTALRM, SIGPROF, SIGXCPU, SIGXFSZ, SIGPWR, SIGSTKFLT, the real-time
+/// SIGVTALRM, SIGPROF, SIGXCPU, SIGXFSZ, SIGPWR, SIGSTKFLT, SIGIO, the real-time
 /// signals and a kill(2)-sent SIGSEGV/SIGBUS/SIGFPE/SIGILL/SIGTRAP/SIGSYS/
 /// SIGABRT: safe stop; SIGUSR1: save now; SIGTSTP/SIGTTIN/SIGTTOU: ignored).
 [[nodiscard]] SignalAction signal_action(int sig) noexcept;

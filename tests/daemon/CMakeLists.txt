@@ -37,3 +37,4 @@ cncfnn_add_test(test_daemon_lifecycle SOURCES daemon_lifecycle_test.cpp
 target_compile_definitions(test_daemon_lifecycle PRIVATE
   CNCFNN_SOURCE_DIR="${PROJECT_SOURCE_DIR}" CNCFNND_PATH="$<TARGET_FILE:cncfnnd>" CNCFNN_VERSION="${PROJECT_VERSION}")
 add_dependencies(test_daemon_lifecycle cncfnnd)
+cncfnn_add_test(test_signal_policy SOURCES signal_policy_test.cpp LIBS cncfnn_daemon)

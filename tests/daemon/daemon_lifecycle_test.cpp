@@ -72,10 +72,15 @@ std::string comm_of(const fs::path& task) {
 TEST_F(DaemonLifecycle, OnlyTheLoopThreadIsRealTimeEvenWhenStartedUnderFifo) {
   DaemonProcess d(args(write_config(base_config()), dir_ / "state"), dir_ / "out.log", {}, 50);
   if (d.pid() <= 0) GTEST_SKIP() << "cannot start a process under SCHED_FIFO here (needs CAP_SYS_NICE or LimitRTPRIO)";
-  ASSERT_TRUE(d.wait_for_output("real time", 10.0)) << d.output();
-  if (d.output().find("real-time scheduling not fully permitted") != std::string::npos) {
-    GTEST_SKIP() << "the loop thread was refused SCHED_FIFO here: " << d.output();
+  ASSERT_TRUE(d.wait_for_output("backends active", 10.0)) << d.output();
+  // The loop thread's own set-up is logged next: granted, or refused (then skip).
+  for (int i = 0; i < 250 && d.output().find("real time: ") == std::string::npos; ++i) {
+    if (d.output().find("real-time scheduling not fully permitted") != std::string::npos) {
+      GTEST_SKIP() << "the loop thread was refused SCHED_FIFO here: " << d.output();
+    }
+    sleep_s(0.02);
   }
+  ASSERT_NE(d.output().find("real time: SCHED_FIFO priority 80"), std::string::npos) << d.output();
   int tasks = 0;
   int loops = 0;
   int loggers = 0;
@@ -106,7 +111,7 @@ TEST_F(DaemonLifecycle, OnlyTheLoopThreadIsRealTimeEvenWhenStartedUnderFifo) {
 // save (SIGUSR1 aside: save and run on). Many daemons at once, in batches.
 TEST_F(DaemonLifecycle, EverySignalThatWouldEndTheProcessIsASafeStopWithTheSave) {
   std::vector<int> sigs = {SIGINT,  SIGTERM, SIGQUIT, SIGHUP, SIGUSR2, SIGALRM, SIGVTALRM,
-                           SIGPROF, SIGXCPU, SIGXFSZ, SIGPWR, SIGSTKFLT, SIGSEGV, SIGBUS,
+                           SIGPROF, SIGXCPU, SIGXFSZ, SIGPWR, SIGSTKFLT, SIGIO,   SIGSEGV, SIGBUS,
                            SIGFPE,  SIGILL,  SIGTRAP, SIGSYS, SIGABRT};
   for (int s = SIGRTMIN; s <= SIGRTMAX; ++s) sigs.push_back(s);
   const fs::path cfg = write_config(light_config());
