@@ -21,6 +21,25 @@ std::string cat(const Parts&... parts) {
   return s;
 }
 
+// A word of the file as a message shows it: bytes that are not printable
+// ASCII as \xNN (a damaged file must not put control bytes into a log), at
+// most 40 characters.
+std::string shown(std::string_view w) {
+  std::string s;
+  for (const char ch : w.substr(0, 40)) {
+    const auto b = static_cast<unsigned char>(ch);
+    if (b >= 0x20 && b < 0x7f) {
+      s += ch;
+    } else {
+      std::array<char, 8> hex{};
+      std::snprintf(hex.data(), hex.size(), "\\x%02x", b);
+      s += hex.data();
+    }
+  }
+  if (w.size() > 40) s += "...";
+  return s;
+}
+
 void put(std::string& s, double v) {
   std::array<char, 32> buf{};
   const auto r = std::to_chars(buf.data(), buf.data() + buf.size(), v, std::chars_format::general, 17);
@@ -67,49 +86,90 @@ class Parser {
 
   void expect_line(std::string_view key) {
     if (!next()) fail(cat("file ends before '", key, "' (truncated?)"));
-    if (words_[0] != key) fail(cat("expected '", key, "', found '", words_[0], "'"));
+    if (words_[0] != key) fail(cat("expected '", key, "', found '", shown(words_[0]), "'"));
   }
 
   void expect_count(std::size_t n) const {
     if (words_.size() != n) {
-      fail(cat("'", words_[0], "' has ", std::to_string(words_.size() - 1), " values, expected ",
+      fail(cat("'", shown(words_[0]), "' has ", std::to_string(words_.size() - 1), " values, expected ",
                std::to_string(n - 1)));
     }
   }
 
+  /// Word i of the line; a line too short for it is this line's error (never
+  /// an index past the words).
+  [[nodiscard]] std::string_view word(std::size_t i) const {
+    if (i >= words_.size()) {
+      fail(cat("'", shown(words_[0]), "' has ", std::to_string(words_.size() - 1), " values, expected at least ",
+               std::to_string(i)));
+    }
+    return words_[i];
+  }
+
+  /// The row index after the key ("centre <i> ..."), which must be `want`;
+  /// `what` names it in messages ("input", "output", "term").
+  void index(long want, std::string_view what) const {
+    if (words_.size() < 2) {
+      fail(cat("'", shown(words_[0]), "' has no ", what, " index (expected '", shown(words_[0]), " ",
+               std::to_string(want), " <values>')"));
+    }
+    if (integer(1, want, want) != want) fail(cat("'", shown(words_[0]), "' rows out of order"));
+  }
+
+  /// Any double, NaN and infinities included (callers that need a finite
+  /// value use finite()). Subnormal values are numbers; magnitudes past the
+  /// double range (from_chars: result_out_of_range) are named as such.
   [[nodiscard]] double number(std::size_t i) const {
-    const auto w = words_.at(i);
+    const auto w = word(i);
     double v = 0.0;
     const auto r = std::from_chars(w.data(), w.data() + w.size(), v);
+    if (r.ec == std::errc::result_out_of_range && r.ptr == w.data() + w.size()) {
+      fail(cat("'", shown(w), "' is out of the range of a double"));
+    }
     if (r.ec != std::errc() || r.ptr != w.data() + w.size()) {
-      fail(cat("'", w, "' is not a number"));
+      fail(cat("'", shown(w), "' is not a number"));
+    }
+    return v;
+  }
+
+  /// Value `c` of this line's row (word i): a finite number.
+  [[nodiscard]] double finite(std::size_t i, std::size_t c) const {
+    const double v = number(i);
+    if (!std::isfinite(v)) {
+      fail(cat("'", shown(words_[0]), "' value ", std::to_string(c), " = ", shown(words_[i]), ": must be finite"));
     }
     return v;
   }
 
   [[nodiscard]] long integer(std::size_t i, long lo, long hi) const {
-    const auto w = words_.at(i);
+    const auto w = word(i);
     long v = 0;
     const auto r = std::from_chars(w.data(), w.data() + w.size(), v);
-    if (r.ec != std::errc() || r.ptr != w.data() + w.size()) fail(cat("'", w, "' is not an integer"));
+    if (r.ec == std::errc::result_out_of_range) {
+      fail(cat(shown(words_[0]), " value ", shown(w), " must be in [", std::to_string(lo), ", ",
+               std::to_string(hi), "]"));
+    }
+    if (r.ec != std::errc() || r.ptr != w.data() + w.size()) fail(cat("'", shown(w), "' is not an integer"));
     if (v < lo || v > hi) {
-      fail(cat(words_[0], " value ", std::to_string(v), " must be in [", std::to_string(lo), ", ",
+      fail(cat(shown(words_[0]), " value ", std::to_string(v), " must be in [", std::to_string(lo), ", ",
                std::to_string(hi), "]"));
     }
     return v;
   }
 
+  /// The row's values from word `first` on, each finite.
   template <typename Row>
   void read_row(Row&& row, std::size_t first) const {
     const auto want = static_cast<std::size_t>(row.size());
     if (words_.size() != first + want) {
-      fail(cat("'", words_[0], "' has ", std::to_string(words_.size() - first), " values, expected ",
+      fail(cat("'", shown(words_[0]), "' has ", std::to_string(words_.size() - first), " values, expected ",
                std::to_string(want)));
     }
-    for (Eigen::Index c = 0; c < row.size(); ++c) row(c) = number(first + static_cast<std::size_t>(c));
+    for (Eigen::Index c = 0; c < row.size(); ++c) {
+      row(c) = finite(first + static_cast<std::size_t>(c), static_cast<std::size_t>(c));
+    }
   }
 
-  [[nodiscard]] std::string_view word(std::size_t i) const { return words_.at(i); }
   [[nodiscard]] std::size_t word_count() const { return words_.size(); }
   [[nodiscard]] std::size_t line_start() const { return line_start_; }
   [[nodiscard]] bool at_end() const { return pos_ >= text_.size(); }
@@ -132,7 +192,7 @@ LearningPhase phase_from(std::string_view w, const Parser& p) {
       return ph;
     }
   }
-  p.fail("unknown learning phase '" + std::string(w) + "' (allowed: frozen, ebp, sn, converged)");
+  p.fail("unknown learning phase '" + shown(w) + "' (allowed: frozen, ebp, sn, converged)");
 }
 
 // Version 1: one word for every input. Version 2: one kind per input, comma
@@ -143,7 +203,7 @@ void read_memberships(const Parser& p, long version, FnnShape& shape) {
   if (version == 1) {
     MembershipKind kind{};
     if (!membership_from_string(list, kind)) {
-      p.fail(cat("unknown membership '", list, "' ", allowed));
+      p.fail(cat("unknown membership '", shown(list), "' ", allowed));
     }
     shape.membership = kind;  // all inputs
     return;
@@ -156,14 +216,14 @@ void read_memberships(const Parser& p, long version, FnnShape& shape) {
     const std::string_view word = list.substr(start, stop - start);
     MembershipKind kind{};
     if (!membership_from_string(word, kind)) {
-      p.fail(cat("unknown membership '", word, "' in '", list, "' ", allowed));
+      p.fail(cat("unknown membership '", shown(word), "' in '", shown(list), "' ", allowed));
     }
     if (count < shape.inputs) shape.membership.set(count, kind);
     ++count;
     start = stop + 1;
   }
   if (count != shape.inputs) {
-    p.fail(cat("membership '", list, "' has ", std::to_string(count), " kinds for ", std::to_string(shape.inputs),
+    p.fail(cat("membership '", shown(list), "' has ", std::to_string(count), " kinds for ", std::to_string(shape.inputs),
                " inputs (one per input, comma separated, each of: gaussian, fnn5)"));
   }
 }
@@ -181,7 +241,7 @@ void read_anchors(Parser& p, const FnnShape& shape, FnnParams& params) {
     for (std::size_t c = 0; c < 2; ++c) {
       const double v = p.number(2 + c);
       if (!(std::abs(v) <= 2.0 + 1e-9)) {
-        p.fail(cat("fnn5_anchor ", std::to_string(r), " ", c == 0 ? "x_lo" : "x_hi", " = ", p.word(2 + c),
+        p.fail(cat("fnn5_anchor ", std::to_string(r), " ", c == 0 ? "x_lo" : "x_hi", " = ", shown(p.word(2 + c)),
                    ": must be finite and in [-2, 2] ((x - centre) / sigma on the term's interval)"));
       }
       params.fnn5_anchor(r, static_cast<Eigen::Index>(c)) = v;
@@ -293,7 +353,7 @@ FnnModel model_from_text(std::string_view text, std::string_view source) {
   } else if (p.word(4) == "product") {
     m.shape.tnorm = TNorm::kProduct;
   } else {
-    p.fail("unknown t-norm '" + std::string(p.word(4)) + "' (allowed: min, product)");
+    p.fail("unknown t-norm '" + shown(p.word(4)) + "' (allowed: min, product)");
   }
   read_memberships(p, version, m.shape);
   try {
@@ -308,17 +368,23 @@ FnnModel model_from_text(std::string_view text, std::string_view source) {
   p.read_row(m.params.wa, 1);
   for (int i = 0; i < n; ++i) {
     p.expect_line("centre");
-    if (p.integer(1, i, i) != i) p.fail("centre rows out of order");
+    p.index(i, "input");
     p.read_row(m.params.centre.row(i), 2);
     p.expect_line("sigma");
-    if (p.integer(1, i, i) != i) p.fail("sigma rows out of order");
+    p.index(i, "input");
     p.read_row(m.params.sigma.row(i), 2);
+    for (int j = 0; j < m.shape.terms; ++j) {
+      if (!(m.params.sigma(i, j) > 0.0)) {
+        p.fail(cat("'sigma' value ", std::to_string(j), " = ", shown(p.word(2 + static_cast<std::size_t>(j))),
+                   ": a width must be > 0"));
+      }
+    }
   }
   if (m.shape.any_fnn5()) {
     const long rows = static_cast<long>(m.params.w23.rows());
     for (long r = 0; r < rows; ++r) {
       p.expect_line("w23");
-      if (p.integer(1, r, r) != r) p.fail("w23 rows out of order");
+      p.index(r, "term");
       p.read_row(m.params.w23.row(r), 2);
     }
   }
@@ -328,15 +394,15 @@ FnnModel model_from_text(std::string_view text, std::string_view source) {
     read_anchors(p, m.shape, m.params);
     p.expect_line("wf");
   } else if (p.word(0) != "wf") {
-    p.fail(cat("expected '", m.shape.any_fnn5() ? "fnn5_anchor' or 'wf" : "wf", "', found '", p.word(0), "'"));
+    p.fail(cat("expected '", m.shape.any_fnn5() ? "fnn5_anchor' or 'wf" : "wf", "', found '", shown(p.word(0)), "'"));
   }
   p.read_row(m.params.wf, 1);
   for (int k = 0; k < k_out; ++k) {
     p.expect_line("we");
-    (void)p.integer(1, k, k);
+    p.index(k, "output");
     p.read_row(m.params.we.row(k), 2);
     p.expect_line("we_initial");
-    (void)p.integer(1, k, k);
+    p.index(k, "output");
     p.read_row(m.we_initial.row(k), 2);
   }
   p.expect_line("learner");
@@ -348,6 +414,10 @@ FnnModel model_from_text(std::string_view text, std::string_view source) {
   }
   m.learner.phase = phase_from(p.word(1), p);
   m.learner.cost_filtered = p.number(2);
+  // NaN would keep the learner in EBP for ever (no phase comparison is true).
+  if (!(std::isfinite(m.learner.cost_filtered) && m.learner.cost_filtered >= 0.0)) {
+    p.fail(cat("learner cost_filtered = ", shown(p.word(2)), ": must be finite and >= 0"));
+  }
   m.learner.updates = static_cast<std::uint64_t>(p.integer(3, 0, 0x7fffffffffffffffL));
   // Covariance rows (optional), then the checksum.
   if (!p.next()) p.fail("file ends before 'crc32' (truncated?)");
@@ -364,7 +434,7 @@ FnnModel model_from_text(std::string_view text, std::string_view source) {
     }
     p.expect_line("crc32");
   } else if (p.word(0) != "crc32") {
-    p.fail("expected 'covariance' or 'crc32', found '" + std::string(p.word(0)) + "'");
+    p.fail("expected 'covariance' or 'crc32', found '" + shown(p.word(0)) + "'");
   }
   p.expect_count(2);
   const std::size_t crc_line = p.line_start();
@@ -372,7 +442,7 @@ FnnModel model_from_text(std::string_view text, std::string_view source) {
   std::uint32_t stored = 0;
   const auto r = std::from_chars(hex.data(), hex.data() + hex.size(), stored, 16);
   if (r.ec != std::errc() || r.ptr != hex.data() + hex.size() || hex.size() != 8) {
-    p.fail("crc32 '" + std::string(hex) + "' is not 8 hex digits");
+    p.fail("crc32 '" + shown(hex) + "' is not 8 hex digits");
   }
   const std::uint32_t actual = crc32(text.substr(0, crc_line));
   if (actual != stored) {
