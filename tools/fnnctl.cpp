@@ -5,7 +5,10 @@
 //   fnnctl rules FILE               the rule table in the layout of the paper's Table 3
 #include <CLI/CLI.hpp>
 
+#include <cerrno>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <sstream>
 #include <stdexcept>
@@ -47,6 +50,36 @@ std::string parse_memberships(const std::string& text, core::InputMemberships& o
   return "";
 }
 
+// A word as a message shows it: bytes that are not printable ASCII as \xNN.
+std::string shown(const std::string& word) {
+  std::string s;
+  for (const char ch : word) {
+    const auto b = static_cast<unsigned char>(ch);
+    if (b >= 0x20 && b < 0x7f) {
+      s += ch;
+    } else {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "\\x%02x", b);
+      s += hex;
+    }
+  }
+  return s;
+}
+
+// One input value, as strtod reads it (decimal, hex, inf, nan). Subnormal
+// values and ones that round to zero are numbers (strtod's ERANGE for them is
+// not an error; std::stod threw out_of_range); past the double range is.
+// Empty string when valid, else the problem.
+std::string parse_number(const std::string& word, double& out) {
+  errno = 0;
+  char* end = nullptr;
+  const double v = std::strtod(word.c_str(), &end);
+  if (end == word.c_str() || *end != '\0') return "is not a number";
+  if (errno == ERANGE && std::isinf(v)) return "is out of the range of a double (magnitude at most 1.7976931348623157e308)";
+  out = v;
+  return "";
+}
+
 int cmd_init(const std::string& out, double error_range_n, double rate_range, double output_gain,
              const std::string& tnorm, const core::InputMemberships& membership) {
   core::FnnFeedControllerConfig c;
@@ -71,15 +104,10 @@ int cmd_eval(const std::string& file) {
     std::vector<double> values;
     std::string word;
     while (in >> word) {
-      std::size_t used = 0;
       double v = 0;
-      try {
-        v = std::stod(word, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used != word.size()) {
-        std::fprintf(stderr, "fnnctl eval: stdin line %d: '%s' is not a number\n", line_no, word.c_str());
+      const std::string problem = parse_number(word, v);
+      if (!problem.empty()) {
+        std::fprintf(stderr, "fnnctl eval: stdin line %d: '%s' %s\n", line_no, shown(word).c_str(), problem.c_str());
         return 2;
       }
       values.push_back(v);

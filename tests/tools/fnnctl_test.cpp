@@ -116,6 +116,45 @@ TEST_F(Fnnctl, EvalRejectsABadLineNamingIt) {
   EXPECT_THAT(r.out, HasSubstr("stdin line 1: 3 values, the model has 2 inputs"));
 }
 
+// Subnormal values are numbers (std::stod threw out_of_range for them and
+// eval stopped); values past the double range and garbage are named with their line.
+TEST_F(Fnnctl, EvalTakesSubnormalInputsAndNamesHugeOrGarbageOnes) {
+  ASSERT_EQ(run("init --out " + model_.string()).status, 0);
+  Result r = run("eval " + model_.string(), "4.9406564584124654e-324 1e-310\n-2.2e-308 0\n");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const cncfnn::core::FnnModel m = cncfnn::config::load_model(model_);
+  cncfnn::core::FnnNetwork net(m.shape, m.params);
+  std::string expected;
+  for (const Eigen::Vector2d& x : {Eigen::Vector2d(4.9406564584124654e-324, 1e-310), Eigen::Vector2d(-2.2e-308, 0)}) {
+    char line[64];
+    std::snprintf(line, sizeof line, "%.17g\n", net.forward(x)(0));
+    expected += line;
+  }
+  EXPECT_EQ(r.out, expected);
+  r = run("eval " + model_.string(), "0 0\n1 1e400\n");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.out, HasSubstr("stdin line 2: '1e400' is out of the range of a double"));
+  r = run("eval " + model_.string(), "-1e999 0\n");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.out, HasSubstr("stdin line 1: '-1e999' is out of the range of a double"));
+  r = run("eval " + model_.string(), "1.5abc 0\n");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.out, HasSubstr("stdin line 1: '1.5abc' is not a number"));
+  r = run("eval " + model_.string(), "0 0\n0 0\n\x01\xff 2\n");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.out, HasSubstr("stdin line 3: '\\x01\\xff' is not a number"));
+}
+
+// The crash inputs of the model parser: an error naming the file and line,
+// never a library's message (vector::_M_range_check) or an abort.
+TEST_F(Fnnctl, AModelLineWithoutItsIndexIsAnErrorNamingFileAndLine) {
+  std::ofstream(model_) << "cncfnn-model 2\nshape 2 7 1 min gaussian,gaussian\nwa 0.02 0.0003\ncentre\n";
+  const Result r = run("eval " + model_.string(), "0 0\n");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.out, HasSubstr(model_.string() + ":4: 'centre' has no input index"));
+  EXPECT_THAT(r.out, ::testing::Not(HasSubstr("_M_range_check")));
+}
+
 TEST_F(Fnnctl, RulesShowsTable1WithoutStarsForTheDefaultModel) {
   ASSERT_EQ(run("init --out " + model_.string()).status, 0);
   const Result r = run("rules " + model_.string());
