@@ -1,9 +1,11 @@
 #include "config/model_store.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <charconv>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -35,7 +37,41 @@ void write_all(int fd, const std::string& text, const std::filesystem::path& tmp
   }
 }
 
+constexpr std::string_view kTempInfix = ".tmp.";
+
+std::filesystem::path temp_path(const std::filesystem::path& path, pid_t pid) {
+  return path.string() + std::string(kTempInfix) + std::to_string(pid);
+}
+
+/// True unless the process is known to be gone (EPERM: exists, not ours).
+bool process_alive(pid_t pid) { return pid != ::getpid() && (::kill(pid, 0) == 0 || errno != ESRCH); }
+
 }  // namespace
+
+std::vector<std::filesystem::path> remove_stale_temp_files(const std::filesystem::path& path) noexcept {
+  std::vector<std::filesystem::path> removed;
+  try {
+    const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : ".";
+    const std::string prefix = path.filename().string() + std::string(kTempInfix);
+    std::error_code ec;
+    for (auto it = std::filesystem::directory_iterator(dir, ec); !ec && it != std::filesystem::directory_iterator();
+         it.increment(ec)) {
+      const std::filesystem::path& entry = it->path();
+      const std::string name = entry.filename().string();
+      if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) continue;
+      const std::string_view digits = std::string_view(name).substr(prefix.size());
+      pid_t pid = 0;
+      const auto r = std::from_chars(digits.data(), digits.data() + digits.size(), pid);
+      if (r.ec != std::errc() || r.ptr != digits.data() + digits.size() || pid <= 0) continue;
+      if (process_alive(pid)) continue;
+      std::error_code rm;
+      if (std::filesystem::remove(entry, rm)) removed.push_back(entry);
+    }
+  } catch (const std::exception&) {
+    // an allocation failure while listing: what was removed so far stands
+  }
+  return removed;
+}
 
 void save_model_atomic(const std::filesystem::path& path, const core::FnnModel& model) {
   std::string text;
@@ -45,7 +81,7 @@ void save_model_atomic(const std::filesystem::path& path, const core::FnnModel& 
     throw ModelFileError("model file " + path.string() + ": not saved, the model is invalid: " + e.what());
   }
   const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : ".";
-  const std::filesystem::path tmp = path.string() + ".tmp." + std::to_string(::getpid());
+  const std::filesystem::path tmp = temp_path(path, ::getpid());
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) fail_errno(tmp, "cannot create");
   write_all(fd, text, tmp);

@@ -374,5 +374,45 @@ TEST_F(ModelStore, KillDuringRepeatedSavesLeavesALoadableModel) {
   EXPECT_EQ(back.params.we, m.params.we);
 }
 
+pid_t dead_pid() {
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  ::waitpid(child, nullptr, 0);
+  return child;
+}
+
+// kill -9 mid-save leaves model.txt.tmp.<pid>; nothing else would remove it,
+// and enough of them fill a small state directory (every save then fails).
+TEST_F(ModelStore, StaleTempFilesOfGoneProcessesAreRemovedAndNothingElse) {
+  const fs::path p = dir_ / "model.txt";
+  save_model_atomic(p, learned_model());
+  const std::string model_text = read(p);
+  const pid_t live = ::fork();
+  ASSERT_GE(live, 0);
+  if (live == 0) {
+    ::pause();
+    ::_exit(0);
+  }
+  const std::string dead = std::to_string(dead_pid());
+  const std::vector<std::string> stale = {"model.txt.tmp." + dead, "model.txt.tmp." + std::to_string(::getpid())};
+  const std::vector<std::string> kept = {"model.txt.tmp." + std::to_string(live),  // a save in progress
+                                         "other.txt.tmp." + dead,                   // another model's
+                                         "model.txt.tmp.", "model.txt.tmp.12x", "model.txt.tmp.-5",
+                                         "model.txt.bad-1700000000", "model.txt.tmpfoo"};
+  for (const auto& n : stale) write(dir_ / n, "half a model");
+  for (const auto& n : kept) write(dir_ / n, "keep");
+  const std::vector<fs::path> removed = remove_stale_temp_files(p);
+  ::kill(live, SIGKILL);
+  ::waitpid(live, nullptr, 0);
+  EXPECT_EQ(removed.size(), stale.size());
+  for (const auto& n : stale) {
+    EXPECT_FALSE(fs::exists(dir_ / n)) << n;
+    EXPECT_NE(std::find(removed.begin(), removed.end(), dir_ / n), removed.end()) << n;
+  }
+  for (const auto& n : kept) EXPECT_EQ(read(dir_ / n), "keep") << n;
+  EXPECT_EQ(read(p), model_text);
+  EXPECT_TRUE(remove_stale_temp_files(dir_ / "no-such-dir" / "model.txt").empty());
+}
+
 }  // namespace
 }  // namespace cncfnn::config
