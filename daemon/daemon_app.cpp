@@ -186,16 +186,17 @@ int run(const DaemonConfig& cfg, const DaemonOptions& opt, spdlog::logger& log) 
   if (fnn != nullptr) {
     std::error_code ec;
     std::filesystem::create_directories(state_dir, ec);
-    const WarmStartResult warm = load_warm_start(model_path);
+    const WarmStartResult warm = load_warm_start(model_path, fnn->network().shape());
     if (warm.model) {
       try {
         fnn->load_model(*warm.model);
         log.info("{}", warm.message);
       } catch (const std::exception& e) {
-        log.warn("persisted model {} does not fit this controller ({}); starting from the default model",
-                 model_path.string(), e.what());
+        // Shape and values were checked by the warm start; still never let the next save overwrite it.
+        log.warn("persisted model {} does not fit this controller ({}); {}; starting from the default model",
+                 model_path.string(), e.what(), keep_aside(model_path).message);
       }
-    } else if (warm.bad_file_kept_aside || warm.message.find("rejected") != std::string::npos) {
+    } else if (warm.rejected) {
       log.warn("{}", warm.message);
     } else {
       log.info("{}", warm.message);

@@ -16,6 +16,7 @@
 #include <string>
 
 #include "config/model_store.hpp"
+#include "core/fnn_model.hpp"
 #include "core/safety_supervisor.hpp"
 #include "sim/scenario.hpp"
 #include "tests/daemon/daemon_process.hpp"
@@ -204,6 +205,44 @@ TEST_F(DaemonIntegration, CorruptPersistedModelIsKeptAsideAndTheDefaultModelIsUs
   }
   EXPECT_TRUE(aside);
   EXPECT_NO_THROW((void)config::load_model(dir_ / "state" / "model.txt"));  // a fresh, valid one was saved
+}
+
+// A valid model of another shape (5 terms) used to be refused ("does not fit
+// this controller") and then overwritten by the shutdown save.
+TEST_F(DaemonIntegration, PersistedModelOfAnotherShapeIsKeptAsideUnchangedThroughTheSave) {
+  core::FnnShape five;  // 2 inputs, 1 output, min, Gaussian: the controller's but for the terms
+  five.terms = 5;
+  const fs::path model = dir_ / "state" / "model.txt";
+  config::save_model_atomic(model, core::make_default_model(five, {0.02, 0.0003}, {0.5}));
+  const std::string original = read_text(model.string());
+  DaemonProcess d(args(write_config(base_config()), 1.5), dir_ / "out.log");
+  EXPECT_EQ(d.wait_exit(15.0), 0) << d.output();
+  EXPECT_NE(d.output().find("does not fit this controller"), std::string::npos) << d.output();
+  EXPECT_NE(d.output().find("model saved"), std::string::npos) << d.output();
+  std::vector<fs::path> aside;
+  for (const auto& e : fs::directory_iterator(dir_ / "state")) {
+    if (e.path().filename().string().rfind("model.txt.bad-", 0) == 0) aside.push_back(e.path());
+  }
+  ASSERT_EQ(aside.size(), 1u) << d.output();
+  EXPECT_NE(d.output().find("kept aside as " + aside[0].string()), std::string::npos) << d.output();
+  EXPECT_EQ(read_text(aside[0].string()), original);
+  EXPECT_EQ(config::load_model(model).shape.terms, 7);  // the default model, saved beside it
+}
+
+// kill -9 mid-save leaves model.txt.tmp.<pid>: the next start removes those of gone processes.
+TEST_F(DaemonIntegration, TempFilesOfKilledSavesAreRemovedAtStart) {
+  const pid_t gone = ::fork();
+  if (gone == 0) ::_exit(0);
+  ::waitpid(gone, nullptr, 0);
+  const fs::path stale = dir_ / "state" / ("model.txt.tmp." + std::to_string(gone));
+  std::ofstream(stale) << "half a save";
+  DaemonProcess d(args(write_config(base_config()), 1.0), dir_ / "out.log");
+  EXPECT_EQ(d.wait_exit(15.0), 0) << d.output();
+  EXPECT_FALSE(fs::exists(stale)) << d.output();
+  EXPECT_NE(d.output().find("removed 1 temporary file(s) of killed saves"), std::string::npos) << d.output();
+  for (const auto& e : fs::directory_iterator(dir_ / "state")) {
+    EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
+  }
 }
 
 struct BadConfig {
