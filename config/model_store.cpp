@@ -105,6 +105,10 @@ void save_model_atomic(const std::filesystem::path& path, const core::FnnModel& 
 }
 
 core::FnnModel load_model(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw ModelFileError("model file " + path.string() + ": is a directory, not a model file");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ModelFileError("model file " + path.string() + ": cannot open: " + std::strerror(errno));
   std::ostringstream buf;

@@ -304,6 +304,15 @@ TEST_F(ModelStore, MissingFileNamesTheFile) {
       ModelFileError);
 }
 
+TEST_F(ModelStore, ADirectoryIsNamedAsOne) {
+  try {
+    (void)load_model(dir_);
+    FAIL() << "loaded a directory";
+  } catch (const ModelFileError& e) {
+    EXPECT_THAT(e.what(), HasSubstr(dir_.string() + ": is a directory, not a model file"));
+  }
+}
+
 TEST_F(ModelStore, TruncatedFileIsRejected) {
   const std::string text = core::model_to_text(learned_model());
   expect_load_error(text.substr(0, text.size() / 2), "truncated");
