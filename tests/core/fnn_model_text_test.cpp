@@ -12,7 +12,6 @@
 #include <cstdio>
 #include <fstream>
 #include <limits>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -80,12 +79,16 @@ std::string with_checksum(const std::vector<std::string>& body) {
 /// What parsing `text` did, for the report: "" when it loaded or failed with a
 /// ModelFormatError naming "src:LINE: "; else what went wrong.
 std::string parse_problem(const std::string& text) {
-  static const std::regex kLine("^src:[0-9]+: .+");
   try {
     (void)model_from_text(text, "src");
     return "";
   } catch (const ModelFormatError& e) {
-    if (std::regex_search(e.what(), kLine)) return "";
+    const std::string what = e.what();
+    const std::size_t digits = what.find_first_not_of("0123456789", 4);
+    if (what.rfind("src:", 0) == 0 && digits > 4 && digits != std::string::npos &&
+        what.compare(digits, 2, ": ") == 0 && what.size() > digits + 2) {
+      return "";
+    }
     return std::string("ModelFormatError without a line: ") + e.what();
   } catch (const std::exception& e) {
     return std::string("not a ModelFormatError: ") + e.what();
@@ -131,13 +134,21 @@ TEST(ModelText, EveryMutationOfEveryLineLoadsOrNamesItsLine) {
     const std::string p = parse_problem(text);
     if (!p.empty()) problems.push_back(what + ": " + p);
   };
-  for (const FnnModel& model : {learned_model(), learned_model(mixed)}) {
+  // Without covariance every line is mutated; with it (a text 15 times the
+  // size) only the covariance lines.
+  std::vector<FnnModel> models = {learned_model(), learned_model(mixed)};
+  for (std::size_t i = 0; i < 2; ++i) {
+    models.push_back(models[i]);
+    models.back().covariance.clear();
+  }
+  for (const FnnModel& model : models) {
     std::vector<std::string> body = split_lines(model_to_text(model));
     ASSERT_EQ(body.back().rfind("crc32 ", 0), 0u);
     body.pop_back();
     ASSERT_EQ(parse_problem(with_checksum(body)), "");
     for (std::size_t l = 0; l < body.size(); ++l) {
       const std::vector<std::string> words = split_words(body[l]);
+      if (!model.covariance.empty() && words[0] != "covariance") continue;
       // Covariance rows are alike: the first two and the last suffice.
       if (words[0] == "covariance" && body[l - 2].rfind("covariance ", 0) == 0 && l + 1 < body.size()) continue;
       const std::string where = "line " + std::to_string(l + 1) + " '" + words[0] + "'";
