@@ -41,7 +41,9 @@
 // is a development build of the same day).
 //
 // Doubles are written with 17 significant digits, so a round trip is exact.
-// Parsing checks everything and reports "SOURCE:LINE: problem".
+// Parsing checks everything and reports "SOURCE:LINE: problem" (never any
+// other exception): every value finite (subnormal ones are numbers), widths
+// > 0, the learner's cost_filtered >= 0.
 
 #include <cstdint>
 #include <stdexcept>
