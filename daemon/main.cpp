@@ -19,7 +19,6 @@ int main(int argc, char** argv) {
   block_handled_signals();
 
   CLI::App app{"cncfnnd: adaptive feed-rate control (Zhou FNN) with a hard-real-time loop"};
-  app.set_version_flag("--version", std::string("cncfnnd ") + CNCFNN_VERSION);
   std::string config_path;
   DaemonOptions options;
   bool check_only = false;

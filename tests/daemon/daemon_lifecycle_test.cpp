@@ -261,7 +261,7 @@ TEST_F(DaemonLifecycle, ASecondDaemonOnTheSameStateDirectoryRefusesNamingTheFirs
 TEST_F(DaemonLifecycle, VersionPrintsTheProjectVersion) {
   DaemonProcess d({"--version"}, dir_ / "out.log");
   EXPECT_EQ(d.wait_exit(5.0), 0);
-  EXPECT_EQ(d.output(), std::string("cncfnnd ") + CNCFNN_VERSION + "\n");
+  EXPECT_EQ(d.output(), std::string(CNCFNN_VERSION) + "\n");  // as every tool (tests/tools/version_test.sh)
 }
 
 }  // namespace
