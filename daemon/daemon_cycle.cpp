@@ -40,6 +40,16 @@ std::uint32_t sensor_causes_from_hal(std::uint32_t f) noexcept {
   return c;
 }
 
+std::uint32_t cnc_causes_from_hal(hal::Status status) noexcept {
+  switch (status) {
+    case hal::Status::kStale:
+    case hal::Status::kFault: return core::kSensorCauseOther;
+    case hal::Status::kOk:
+    case hal::Status::kNotActive: break;
+  }
+  return core::kSensorCauseNone;
+}
+
 DaemonCycle::DaemonCycle(const DaemonConfig& config, const CycleWiring& wiring)
     : config_(config),
       wiring_(wiring),
@@ -175,13 +185,12 @@ bool DaemonCycle::run_cycle(const CycleContext& ctx) noexcept {
     in.tooth_peak_valid = true;
     in.tooth_peak_n = tooth_peaks_.peak_n();
   }
-  // A CNC link that is stale or reports bad frames (socketcan) is a fault like
-  // a bad sensor: hold, ramp down, feed hold; never raise on a state we cannot
-  // see. Meanwhile the last reported state stands (not "idle", whose FIDL
-  // could raise the override).
-  if (cnc_status == hal::Status::kStale || cnc_status == hal::Status::kFault) {
-    in.sensor_causes |= core::kSensorCauseOther;
-  }
+  // A CNC link that is stale, reports bad frames (socketcan) or refused the
+  // last override is a fault like a bad sensor: hold, ramp down, feed hold;
+  // never raise on a state we cannot see or a command that did not arrive.
+  // Meanwhile the last reported state stands (not "idle", whose FIDL could
+  // raise the override).
+  in.sensor_causes |= cnc_causes_from_hal(cnc_status) | cnc_write_causes_;
   in.cycle_running = cnc_status != hal::Status::kNotActive && cnc_state_.cycle_running;
   in.applied_override_pct = static_cast<double>(cnc_state_.applied_override_pct);
   if (!in.fresh && !in.cycle_running) in.sensor_causes &= ~core::kSensorCauseStale;
@@ -227,7 +236,7 @@ bool DaemonCycle::run_cycle(const CycleContext& ctx) noexcept {
     safe = shutdown_step(out, cmd, dt_s);
     out.feed_hold = out.feed_hold || cmd.feed_hold;
   }
-  (void)wiring_.cnc.write(now, out);
+  cnc_write_causes_ = cnc_causes_from_hal(wiring_.cnc.write(now, out));
 
   TelemetryRecord r;
   r.t_ns = now;

@@ -77,6 +77,7 @@ class DaemonCycle final : public RtCycle {
   hal::CncState cnc_state_{};
   core::FeedControlOutput held_out_{};
   std::int64_t last_block_ns_ = -1;
+  std::uint32_t cnc_write_causes_ = core::kSensorCauseNone;  // last write's, seen by the next assess
   double prev_raw_newest_n_ = std::numeric_limits<double>::quiet_NaN();  // last sample of the previous block
   double controller_period_s_;
   double controller_due_s_ = 0.0;
@@ -91,5 +92,11 @@ class DaemonCycle final : public RtCycle {
 
 /// Maps HAL fault bits to the supervisor's sensor causes.
 [[nodiscard]] std::uint32_t sensor_causes_from_hal(std::uint32_t hal_flags) noexcept;
+
+/// Maps the status of a CNC read or write to the supervisor's causes: a link
+/// that is stale, reports bad frames, or no longer takes our override
+/// (kStale, kFault) is a fault like a bad sensor (hold, ramp to FMIN, feed
+/// hold). kNotActive is none: the CNC runs on its panel, nothing to hold.
+[[nodiscard]] std::uint32_t cnc_causes_from_hal(hal::Status status) noexcept;
 
 }  // namespace cncfnn::daemon

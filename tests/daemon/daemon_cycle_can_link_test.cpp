@@ -1,7 +1,7 @@
 // DaemonCycle with a force source and a CNC link as the socketcan backends
 // behave: one sample per 1 ms block (1 kHz force frames) and a CNC link that
-// can go stale or report bad frames. Proves the two daemon rules the HIL test
-// over vcan relies on (tests/hil/daemon_canpeer_test.cpp).
+// can go stale, report bad frames or refuse the override. Proves the daemon
+// rules the HIL test over vcan relies on (tests/hil/daemon_canpeer_test.cpp).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -41,6 +41,7 @@ class ScriptedCnc final : public hal::CncInterface {
   void activate() override {}
   void deactivate() noexcept override {}
   hal::Status write(std::int64_t, const hal::OverrideCommand& cmd) noexcept override {
+    if (write_status_ != hal::Status::kOk) return write_status_;  // the CNC did not take it
     last_ = cmd;
     return hal::Status::kOk;
   }
@@ -55,6 +56,7 @@ class ScriptedCnc final : public hal::CncInterface {
     return status_;
   }
   hal::Status status_ = hal::Status::kOk;
+  hal::Status write_status_ = hal::Status::kOk;
 
  private:
   hal::OverrideCommand last_{};
@@ -154,6 +156,31 @@ TEST_F(CanLinkCycle, CncLinkFaultPersistingRequestsFeedHold) {
   const auto faulted = run(static_cast<int>(cfg_.supervisor.fault_feed_hold_s * 1000) + 20);
   EXPECT_TRUE(faulted.back().feed_hold);
   EXPECT_TRUE(saw_event(core::kSupFlagFaultFeedHold));
+}
+
+TEST_F(CanLinkCycle, CncThatStopsTakingTheOverrideIsAFaultEndingInFeedHold) {
+  const auto settled = run(500);
+  ASSERT_EQ(settled.back().mode, static_cast<std::uint8_t>(core::SupervisorMode::kControl));
+  events_seen_.clear();
+  // The link still reports (read kOk, last applied override) but every write fails.
+  cnc_.write_status_ = hal::Status::kFault;
+  const int bound = static_cast<int>(cfg_.supervisor.fault_feed_hold_s * 1000) + 5;
+  const auto faulted = run(bound);
+  // The first failed write is seen by the next cycle's supervisor.
+  ASSERT_GE(faulted.size(), 2u);
+  EXPECT_EQ(faulted[1].mode, static_cast<std::uint8_t>(core::SupervisorMode::kSensorFault));
+  EXPECT_NE(faulted[1].supervisor_flags & core::kSupFlagSensorOther, 0u);
+  EXPECT_TRUE(saw_event(core::kSupFlagSensorOther));
+  EXPECT_TRUE(saw_event(core::kSupFlagFaultFeedHold));
+  EXPECT_TRUE(faulted.back().feed_hold);
+  EXPECT_EQ(faulted.back().override_cmd_pct, static_cast<std::int32_t>(cfg_.supervisor.override_min_pct));
+}
+
+TEST(CncCausesFromHal, OneMappingForReadAndWrite) {
+  EXPECT_EQ(cnc_causes_from_hal(hal::Status::kOk), core::kSensorCauseNone);
+  EXPECT_EQ(cnc_causes_from_hal(hal::Status::kNotActive), core::kSensorCauseNone);
+  EXPECT_EQ(cnc_causes_from_hal(hal::Status::kStale), core::kSensorCauseOther);
+  EXPECT_EQ(cnc_causes_from_hal(hal::Status::kFault), core::kSensorCauseOther);
 }
 
 }  // namespace
