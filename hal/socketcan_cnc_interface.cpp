@@ -32,6 +32,7 @@ void SocketCanCncInterface::start(std::int64_t now_ns) noexcept {
   next_heartbeat_ns_ = now_ns;
   gateway_fault_ = false;
   control_accepted_ = false;
+  commanded_hold_ = false;
   active_ = true;
 }
 
@@ -45,9 +46,8 @@ void SocketCanCncInterface::activate_without_socket(std::int64_t now_ns) noexcep
 
 void SocketCanCncInterface::deactivate() noexcept {
   if (active_ && socket_.is_open()) {
-    // Hand the override back to the panel: one command with "control active" clear.
     can::Frame frames[2];
-    const std::size_t n = build_frames(monotonic_ns(), OverrideCommand{}, /*control_active=*/false, frames);
+    const std::size_t n = build_hand_back_frames(monotonic_ns(), frames);
     for (std::size_t i = 0; i < n; ++i) {
       if (socket_.send(frames[i])) {
         ++stats_.tx_ok;
@@ -59,6 +59,11 @@ void SocketCanCncInterface::deactivate() noexcept {
   active_ = false;
 }
 
+std::size_t SocketCanCncInterface::build_hand_back_frames(std::int64_t now_ns, std::span<can::Frame, 2> out) noexcept {
+  // Override back to the panel; a hold we requested is not ours to release.
+  return build_frames(now_ns, OverrideCommand{100, commanded_hold_}, /*control_active=*/false, out);
+}
+
 std::size_t SocketCanCncInterface::build_frames(std::int64_t now_ns, const OverrideCommand& cmd,
                                                 bool control_active, std::span<can::Frame, 2> out) noexcept {
   std::int32_t pct = cmd.override_pct;
@@ -67,6 +72,7 @@ std::size_t SocketCanCncInterface::build_frames(std::int64_t now_ns, const Overr
   out[0] = can::encode_override(config_.override_id, tx_counter_,
                                 {static_cast<std::uint8_t>(pct), cmd.feed_hold, control_active});
   tx_counter_ = can::next_counter(tx_counter_);
+  if (control_active) commanded_hold_ = cmd.feed_hold;
   if (now_ns < next_heartbeat_ns_) return 1;
   next_heartbeat_ns_ = now_ns + config_.heartbeat_period_us * kNsPerUs;
   const auto uptime_ms = static_cast<std::uint32_t>((now_ns - activated_ns_) / kNsPerMs);

@@ -7,7 +7,10 @@
 // frames and starts the timeouts; from then each write() sends one override
 // command with "control active" (and the heartbeat when due); read() drains
 // the status frames without blocking. deactivate() sends one last command with
-// "control active" cleared, so the gateway falls back to the panel override.
+// "control active" cleared, so the gateway falls back to the panel override;
+// if our last command requested feed hold, that hand-back frame keeps the
+// feed-hold bit ("hold latched by AFC"): the gateway keeps *SP until the
+// operator's cycle start (docs/can-protocol.md, "Hand-back").
 
 #include <cstdint>
 #include <span>
@@ -45,6 +48,9 @@ class SocketCanCncInterface final : public CncInterface {
   /// Returns how many of `out` were filled (1 or 2: command, heartbeat).
   std::size_t build_frames(std::int64_t now_ns, const OverrideCommand& cmd, bool control_active,
                            std::span<can::Frame, 2> out) noexcept;
+  /// The frames deactivate() sends: panel override, "control active" clear,
+  /// feed hold as our last command in control requested it.
+  std::size_t build_hand_back_frames(std::int64_t now_ns, std::span<can::Frame, 2> out) noexcept;
   /// Tests only: enter the active state without a socket.
   void activate_without_socket(std::int64_t now_ns) noexcept;
 
@@ -72,6 +78,7 @@ class SocketCanCncInterface final : public CncInterface {
   std::uint32_t last_flags_ = 0;
   bool gateway_fault_ = false;
   bool control_accepted_ = false;
+  bool commanded_hold_ = false;  // the last command in control requested feed hold
   bool active_ = false;
 };
 

@@ -18,6 +18,7 @@ constexpr std::size_t kDelayCapacity = 16384;
 constexpr std::uint64_t kMaxForceBurst = 8;  // samples sent in one step at most
 constexpr double kOutOfRangeForceN = 7000.0;
 constexpr std::uint16_t kOutOfRangeFeed = 65000;
+constexpr int kPanelOverridePct = 100;  // the operator's override switch
 
 std::int64_t to_ns(double s) { return static_cast<std::int64_t>(std::llround(s * kNsPerS)); }
 
@@ -158,38 +159,58 @@ const FaultWindow* CanBusPeer::active_fault(PeerNode node, std::int64_t t_ns) co
   return nullptr;
 }
 
+void CanBusPeer::accept_command(const can::Frame& f, std::int64_t t_ns) noexcept {
+  can::OverridePayload p;
+  std::uint8_t counter = 0;
+  if (can::decode_override(f, p, counter) != can::DecodeError::kNone) {
+    ++stats_.commands_rejected;
+    return;
+  }
+  const can::CounterVerdict v = command_counter_.check(counter);
+  if (v == can::CounterVerdict::kRepeated || v == can::CounterVerdict::kJumped) {
+    ++stats_.commands_rejected;
+    return;
+  }
+  ++stats_.commands_ok;
+  last_command_ns_ = t_ns;
+  stats_.last_command_pct = p.override_pct;
+  if (p.control_active) {
+    control_accepted_ = true;
+    afc_hold_ = p.feed_hold;  // in control the daemon may still release its own hold
+    plant_.command(p.override_pct, p.feed_hold || hold_latched_);
+  } else {
+    // "Hold latched by AFC" set, or a hold the daemon requested while in
+    // control: it stays through the hand-back.
+    hand_back(p.feed_hold);
+  }
+}
+
+void CanBusPeer::hand_back(bool hold_requested) noexcept {
+  control_accepted_ = false;
+  hold_latched_ = hold_latched_ || hold_requested || afc_hold_;
+  afc_hold_ = false;
+  plant_.command(kPanelOverridePct, hold_latched_);
+}
+
+void CanBusPeer::operator_cycle_start() noexcept {
+  if (!hold_latched_) return;
+  hold_latched_ = false;
+  ++stats_.operator_releases;
+  if (!control_accepted_) plant_.command(kPanelOverridePct, false);
+}
+
 void CanBusPeer::receive_commands(std::int64_t t_ns) noexcept {
   can::Frame f;
   for (int budget = 0; budget < 1024; ++budget) {
     const hal::CanSocket::Rx r = socket_.receive(f);
     if (r != hal::CanSocket::Rx::kFrame) break;
     if (f.id != config_.bus.override_id) continue;  // the daemon's heartbeat: not needed here
-    can::OverridePayload p;
-    std::uint8_t counter = 0;
-    if (can::decode_override(f, p, counter) != can::DecodeError::kNone) {
-      ++stats_.commands_rejected;
-      continue;
-    }
-    const can::CounterVerdict v = command_counter_.check(counter);
-    if (v == can::CounterVerdict::kRepeated || v == can::CounterVerdict::kJumped) {
-      ++stats_.commands_rejected;
-      continue;
-    }
-    ++stats_.commands_ok;
-    last_command_ns_ = t_ns;
-    stats_.last_command_pct = p.override_pct;
-    control_accepted_ = p.control_active;
-    if (p.control_active) {
-      plant_.command(p.override_pct, p.feed_hold);
-    } else {
-      plant_.command(100, false);  // handed back to the panel
-    }
+    accept_command(f, t_ns);
   }
   if (control_accepted_ && t_ns - last_command_ns_ > to_ns(config_.command_timeout_s)) {
-    control_accepted_ = false;
     ++stats_.command_timeouts;
     command_counter_.reset();
-    plant_.command(100, false);
+    hand_back(false);
   }
 }
 

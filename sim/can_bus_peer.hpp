@@ -7,7 +7,10 @@
 // Gateway semantics: an accepted override command with "control active"
 // is written to the CNC (latched at the next PMC scan by the plant); a command
 // with it clear, or no valid command for command_timeout_s, hands the CNC
-// back to the panel override (100 %).
+// back to the panel override (100 %). A feed hold the daemon requested
+// (the hand-back's "hold latched by AFC" bit, or the last command in control)
+// stays latched through the hand-back until the operator's cycle start at the
+// panel (operator_cycle_start()); docs/can-protocol.md, "Hand-back".
 
 #include <cstdint>
 #include <random>
@@ -167,6 +170,7 @@ struct CanPeerStats {
   std::uint64_t commands_ok = 0;
   std::uint64_t commands_rejected = 0;
   std::uint64_t command_timeouts = 0;
+  std::uint64_t operator_releases = 0;  ///< latched holds released by operator_cycle_start()
   int last_command_pct = -1;
 };
 
@@ -179,8 +183,15 @@ class CanBusPeer {
   /// One real-time step at `t_ns` since the start: receive commands, advance
   /// the plant, send what is due. No allocation, no blocking.
   void step(std::int64_t t_ns) noexcept;
+  /// What step() does with one received override command frame (public for
+  /// tests without CAN).
+  void accept_command(const hal::can::Frame& f, std::int64_t t_ns) noexcept;
   [[nodiscard]] const CanPeerStats& stats() const noexcept { return stats_; }
   [[nodiscard]] bool control_accepted() const noexcept { return control_accepted_; }
+  /// The operator presses cycle start at the panel: releases a latched hold.
+  void operator_cycle_start() noexcept;
+  /// A hold the daemon requested is latched and waits for the operator.
+  [[nodiscard]] bool hold_latched() const noexcept { return hold_latched_; }
 
  private:
   struct Pending {
@@ -189,6 +200,7 @@ class CanBusPeer {
   };
   const FaultWindow* active_fault(PeerNode node, std::int64_t t_ns) const noexcept;
   void receive_commands(std::int64_t t_ns) noexcept;
+  void hand_back(bool hold_requested) noexcept;
   void emit(PeerNode node, hal::can::Frame f, std::int64_t t_ns) noexcept;
   void transmit(const hal::can::Frame& f) noexcept;
   void flush_delayed(std::int64_t t_ns) noexcept;
@@ -211,6 +223,8 @@ class CanBusPeer {
   std::uint8_t dyn_hb_counter_ = 0;
   std::uint8_t gw_hb_counter_ = 0;
   bool control_accepted_ = false;
+  bool afc_hold_ = false;      // the last command in control requested feed hold
+  bool hold_latched_ = false;  // kept through the hand-back until the operator
   hal::can::CounterCheck command_counter_;
   CanPeerStats stats_;
 };

@@ -100,6 +100,7 @@ int main(int argc, char** argv) {
   CLI::App app{"cncfnn CAN bus peer: dynamometer node and FANUC gateway with fault injection"};
   cncfnn::sim::CanPeerConfig config;
   double duration_s = 0.0;
+  double cycle_start_at_s = -1.0;
   std::vector<std::string> fault_specs;
   int rt_priority = 0;
   std::int64_t start_at_ns = 0;
@@ -118,6 +119,10 @@ int main(int argc, char** argv) {
   int step_us = 1000;
   app.add_option("--step-us", step_us, "step period in us (force frames still go out at --force-rate)")
       ->check(CLI::Range(100, 10000))
+      ->capture_default_str();
+  app.add_option("--cycle-start-at", cycle_start_at_s,
+                 "s: the operator presses cycle start at the panel (releases a feed hold latched at hand-back); "
+                 "< 0 = never")
       ->capture_default_str();
   app.add_option("--rt-priority", rt_priority, "SCHED_FIFO priority (0 = normal scheduling)")->capture_default_str();
   app.add_option("--start-at-ns", start_at_ns,
@@ -182,6 +187,10 @@ int main(int argc, char** argv) {
       const std::int64_t t = monotonic_ns() - start;
       if (duration_s > 0.0 && t >= static_cast<std::int64_t>(duration_s * 1e9)) break;
       peer.step(t);
+      if (cycle_start_at_s >= 0.0 && t >= static_cast<std::int64_t>(cycle_start_at_s * 1e9)) {
+        peer.operator_cycle_start();
+        cycle_start_at_s = -1.0;
+      }
       next.tv_nsec += static_cast<long>(step_us) * 1000;
       if (next.tv_nsec >= 1000000000) {
         next.tv_nsec -= 1000000000;
@@ -193,7 +202,8 @@ int main(int argc, char** argv) {
     std::printf(
         "canpeer: force_sent=%llu samples_skipped=%llu status_sent=%llu heartbeats_sent=%llu dropped=%llu delayed=%llu corrupted=%llu "
         "babble_sent=%llu send_failed=%llu commands_ok=%llu commands_rejected=%llu command_timeouts=%llu "
-        "last_command_pct=%d applied_override_pct=%d max_step_gap_ms=%.1f\n",
+        "last_command_pct=%d applied_override_pct=%d max_step_gap_ms=%.1f control_accepted=%d hold_latched=%d "
+        "operator_releases=%llu feed_hold=%d actual_feed_mm_per_min=%.1f\n",
         static_cast<unsigned long long>(s.force_sent), static_cast<unsigned long long>(s.samples_skipped),
         static_cast<unsigned long long>(s.status_sent),
         static_cast<unsigned long long>(s.heartbeats_sent), static_cast<unsigned long long>(s.dropped),
@@ -201,7 +211,9 @@ int main(int argc, char** argv) {
         static_cast<unsigned long long>(s.babble_sent), static_cast<unsigned long long>(s.send_failed),
         static_cast<unsigned long long>(s.commands_ok), static_cast<unsigned long long>(s.commands_rejected),
         static_cast<unsigned long long>(s.command_timeouts), s.last_command_pct, plant->applied_override_pct(),
-        static_cast<double>(s.max_step_gap_ns) / 1e6);
+        static_cast<double>(s.max_step_gap_ns) / 1e6, peer.control_accepted() ? 1 : 0, peer.hold_latched() ? 1 : 0,
+        static_cast<unsigned long long>(s.operator_releases), plant->feed_hold() ? 1 : 0,
+        plant->actual_feed_mm_per_min());
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "cncfnn-canpeer: %s\n", e.what());

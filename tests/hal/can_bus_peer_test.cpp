@@ -160,6 +160,100 @@ TEST(CanPeer, BadBusConfigIsRejectedByTheSameValidation) {
   EXPECT_THROW(CanBusPeer(c, plant, {}), std::invalid_argument);
 }
 
+// The gateway's hand-back: the daemon drives the CNC into feed hold, then
+// hands it back to the panel; the feed must stay held until the operator.
+class GatewayHandBack : public ::testing::Test {
+ protected:
+  GatewayHandBack() : peer_(peer_config(), plant_, {}) {}
+  // One command frame per 1 ms step, as the daemon sends them, for `ms` ms.
+  void command_for(int ms, int pct, bool hold, bool active) {
+    for (int i = 0; i < ms; ++i) {
+      t_ns_ += kMs;
+      peer_.accept_command(hal::can::encode_override(0x120, counter_, {static_cast<std::uint8_t>(pct), hold, active}),
+                           t_ns_);
+      counter_ = hal::can::next_counter(counter_);
+      peer_.step(t_ns_);
+    }
+  }
+  void idle_for(int ms) {
+    for (int i = 0; i < ms; ++i) peer_.step(t_ns_ += kMs);
+  }
+  // In control at 100 %, then the daemon's safe stop: feed hold requested.
+  void cut_then_hold() {
+    command_for(1000, 100, false, true);
+    ASSERT_GT(plant_.actual_feed_mm_per_min(), 200.0);
+    command_for(1000, 0, true, true);
+    ASSERT_TRUE(plant_.feed_hold());
+    ASSERT_LT(plant_.actual_feed_mm_per_min(), 0.1);
+  }
+  ProfilePlant plant_{ProfilePlant::Params{}};
+  CanBusPeer peer_;
+  std::int64_t t_ns_ = 0;
+  std::uint8_t counter_ = 0;
+};
+
+TEST_F(GatewayHandBack, HandBackWithHoldLatchedKeepsTheFeedHeld) {
+  cut_then_hold();
+  command_for(1, 100, true, false);  // "control active" clear, "hold latched by AFC" set
+  idle_for(1000);
+  EXPECT_FALSE(peer_.control_accepted());
+  EXPECT_EQ(plant_.applied_override_pct(), 100);  // the panel's override is back ...
+  EXPECT_TRUE(plant_.feed_hold());                // ... but *SP stays
+  EXPECT_LT(plant_.actual_feed_mm_per_min(), 0.1);
+}
+
+TEST_F(GatewayHandBack, HandBackWithoutTheBitDoesNotReleaseAHoldTheDaemonRequested) {
+  cut_then_hold();
+  command_for(1, 100, false, false);  // an older daemon's hand-back
+  idle_for(1000);
+  EXPECT_TRUE(plant_.feed_hold());
+  EXPECT_LT(plant_.actual_feed_mm_per_min(), 0.1);
+}
+
+TEST_F(GatewayHandBack, CommandTimeoutDuringAHoldKeepsTheFeedHeld) {
+  cut_then_hold();
+  idle_for(1000);  // the daemon died: no command for 100 ms -> panel override
+  EXPECT_EQ(peer_.stats().command_timeouts, 1u);
+  EXPECT_TRUE(plant_.feed_hold());
+  EXPECT_LT(plant_.actual_feed_mm_per_min(), 0.1);
+}
+
+TEST_F(GatewayHandBack, OnlyTheOperatorsCycleStartReleasesTheLatchedHold) {
+  cut_then_hold();
+  command_for(1, 100, true, false);
+  idle_for(100);
+  EXPECT_TRUE(peer_.hold_latched());
+  peer_.operator_cycle_start();
+  idle_for(1000);
+  EXPECT_FALSE(peer_.hold_latched());
+  EXPECT_EQ(peer_.stats().operator_releases, 1u);
+  EXPECT_FALSE(plant_.feed_hold());
+  EXPECT_NEAR(plant_.actual_feed_mm_per_min(), 240.0, 1.0);  // on the panel's 100 %
+}
+
+TEST_F(GatewayHandBack, ADaemonTakingControlAgainCannotReleaseTheLatchedHold) {
+  cut_then_hold();
+  idle_for(200);  // command timeout: latched
+  command_for(500, 100, false, true);
+  EXPECT_TRUE(peer_.control_accepted());
+  EXPECT_TRUE(plant_.feed_hold());
+}
+
+TEST_F(GatewayHandBack, InControlTheDaemonMayReleaseItsOwnHold) {
+  cut_then_hold();  // e.g. a sensor fault's feed hold, then the sensor recovers
+  command_for(1000, 100, false, true);
+  EXPECT_FALSE(plant_.feed_hold());
+  EXPECT_GT(plant_.actual_feed_mm_per_min(), 200.0);
+}
+
+TEST_F(GatewayHandBack, HandBackWithoutAHoldResumesOnThePanelOverride) {
+  command_for(1000, 50, false, true);
+  command_for(1, 100, false, false);
+  idle_for(1000);
+  EXPECT_FALSE(plant_.feed_hold());
+  EXPECT_NEAR(plant_.actual_feed_mm_per_min(), 240.0, 1.0);
+}
+
 TEST(CanPeerPlant, MeasurementNoiseHasTheConfiguredRmsAndIsOffByDefault) {
   // Feed hold from the start: the feed stays 0, so Fx is the noise alone.
   for (const double rms : {0.0, 2.0}) {

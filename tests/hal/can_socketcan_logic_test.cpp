@@ -332,6 +332,20 @@ TEST_F(CncLogic, CommandsCarryIncrementingCountersAndHeartbeatEvery100ms) {
   EXPECT_EQ(heartbeats, 3);  // at 0, 100 and 200 ms
 }
 
+TEST_F(CncLogic, HandBackCarriesTheHoldOfTheLastCommandInControl) {
+  can::Frame out[2];
+  for (const bool hold : {true, false}) {
+    (void)cnc_.build_frames(0, {0, hold}, true, out);
+    (void)cnc_.build_hand_back_frames(kMs, out);
+    can::OverridePayload p;
+    std::uint8_t c = 0;
+    ASSERT_EQ(can::decode_override(out[0], p, c), can::DecodeError::kNone);
+    EXPECT_FALSE(p.control_active);
+    EXPECT_EQ(p.feed_hold, hold) << "a hold we requested is latched through the hand-back";
+    EXPECT_EQ(p.override_pct, 100);
+  }
+}
+
 TEST_F(CncLogic, OverrideAbove254IsClampedOnTheWire) {
   can::Frame out[2];
   (void)cnc_.build_frames(0, {300, true}, true, out);

@@ -90,5 +90,18 @@ TEST(SimFanucCnc, DeactivateRestoresThePanelOverride) {
   EXPECT_EQ(rig.cnc.write(rig.now + kMs, OverrideCommand{}), Status::kNotActive);
 }
 
+TEST(SimFanucCnc, DeactivateKeepsAFeedHoldWeRequestedUntilTheOperator) {
+  Rig rig;
+  rig.run_ms(300, OverrideCommand{0, true});
+  ASSERT_TRUE(rig.state.feed_hold);
+  rig.cnc.deactivate();
+  rig.machine.advance_to(rig.now + 1000 * kMs);  // the daemon is gone, the machine runs on
+  const auto& cnc = rig.machine.model().cnc();
+  EXPECT_EQ(cnc.applied_override_pct(), 100);  // the panel's override is back ...
+  EXPECT_TRUE(cnc.feed_hold());                // ... but the hold stays
+  EXPECT_LT(cnc.actual_feed_mm_per_min(), 0.1);
+  EXPECT_TRUE(cnc.cycle_running());  // the embedded machine does not restart a held program
+}
+
 }  // namespace
 }  // namespace cncfnn::hal

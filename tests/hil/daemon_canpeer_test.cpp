@@ -107,7 +107,8 @@ std::vector<Window> fault_windows() {
   };
 }
 constexpr double kStopAtS = 19.6;   // SIGTERM to the daemon
-constexpr double kPeerRunS = 21.0;  // the peer outlives the daemon's shutdown ramp
+constexpr double kPeerRunS = 22.0;  // the peer outlives the daemon's shutdown ramp and exit
+constexpr double kHeldAfterExitS = 1.0;  // the feed must stay held this long after the daemon exited
 
 void sleep_until_ns(std::int64_t t_ns) {
   const timespec ts{static_cast<time_t>(t_ns / kS), static_cast<long>(t_ns % kS)};
@@ -265,8 +266,10 @@ double run_scenario(const fs::path& dir, const fs::path& config, const std::stri
   sleep_until_ns(t0 + static_cast<std::int64_t>(kStopAtS * kS));
   daemon.signal(SIGTERM);
   const int daemon_rc = daemon.wait_exit(20.0);
+  const double exited_s = static_cast<double>(hal::monotonic_ns() - t0) / kS;
   double peer_stall_ms = 0.0;
-  const int wstatus = finish_peer(peer, peer_stall_ms);
+  std::string peer_out;
+  const int wstatus = finish_peer(peer, peer_stall_ms, &peer_out);
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   const auto st = cap.status();
   const auto events = cap.events();
@@ -274,6 +277,18 @@ double run_scenario(const fs::path& dir, const fs::path& config, const std::stri
   HIL_CHECK(c, daemon_rc == 0) << "exit code " << daemon_rc << ": " << log;
   HIL_CHECK(c, log.find("stopped in the safe state") != std::string::npos) << log;
   HIL_CHECK(c, WIFEXITED(wstatus) && WEXITSTATUS(wstatus) == 0) << "peer exit status " << wstatus;
+  // The hand-back after the safe stop: the gateway has the panel again, but
+  // the feed hold the daemon requested stays until the operator's cycle start.
+  std::printf("HIL-DAEMON hand-back: daemon exited at %.2f s, peer ended at %.2f s: control_accepted=%g "
+              "hold_latched=%g feed_hold=%g actual feed %.1f mm/min\n",
+              exited_s, kPeerRunS, test::peer_counter(peer_out, "control_accepted"),
+              test::peer_counter(peer_out, "hold_latched"), test::peer_counter(peer_out, "feed_hold"),
+              test::peer_counter(peer_out, "actual_feed_mm_per_min"));
+  HIL_CHECK(c, exited_s <= kPeerRunS - kHeldAfterExitS) << "the daemon exited at " << exited_s << " s";
+  HIL_CHECK(c, test::peer_counter(peer_out, "control_accepted") == 0.0) << "not handed back: " << peer_out;
+  HIL_CHECK(c, test::peer_counter(peer_out, "hold_latched") == 1.0) << peer_out;
+  HIL_CHECK(c, test::peer_counter(peer_out, "feed_hold") == 1.0) << "feed hold released after the daemon exited";
+  HIL_CHECK(c, test::peer_counter(peer_out, "actual_feed_mm_per_min") < 0.5) << "the feed resumed: " << peer_out;
   stall = peer_stall_ms;
   if (peer_stall_ms < 0.0) {
     HIL_CHECK(c, false) << "the peer did not report its stalls";

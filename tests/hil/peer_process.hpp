@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -38,8 +39,9 @@ inline PeerProcess spawn_peer(const std::vector<std::string>& args) {
 }
 
 /// Waits for the peer, echoes its output, returns its wait status and its
-/// longest stall (max_step_gap_ms, -1 if not reported) in `stall_ms`.
-inline int finish_peer(const PeerProcess& p, double& stall_ms) {
+/// longest stall (max_step_gap_ms, -1 if not reported) in `stall_ms`; its
+/// output in `output` if given.
+inline int finish_peer(const PeerProcess& p, double& stall_ms, std::string* output = nullptr) {
   std::string out;
   char buf[512];
   for (ssize_t n; (n = read(p.out_fd, buf, sizeof buf)) > 0;) out.append(buf, static_cast<std::size_t>(n));
@@ -51,7 +53,14 @@ inline int finish_peer(const PeerProcess& p, double& stall_ms) {
   if (const auto at = out.find("max_step_gap_ms="); at != std::string::npos) {
     stall_ms = std::stod(out.substr(at + 16));
   }
+  if (output != nullptr) *output = out;
   return wstatus;
+}
+
+/// The number after "key=" in the peer's exit counters, NaN if absent.
+inline double peer_counter(const std::string& out, const std::string& key) {
+  const auto at = out.find(" " + key + "=");
+  return at == std::string::npos ? std::nan("") : std::stod(out.substr(at + key.size() + 2));
 }
 
 }  // namespace cncfnn::test
