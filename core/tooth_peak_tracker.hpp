@@ -26,6 +26,13 @@ class ToothPeakTracker {
     return true;
   }
   [[nodiscard]] double peak_n() const noexcept { return peak_n_; }
+  /// A gap in the samples (lost samples, a stall): the peak of the tooth
+  /// spanning it is unknown, so that tooth is dropped, never reported (its
+  /// low partial peak would read as a collapse); the next add() starts a new one.
+  void restart() noexcept {
+    elapsed_s_ = 0.0;
+    window_max_n_ = 0.0;
+  }
 
  private:
   double period_s_;

@@ -56,6 +56,8 @@ DaemonCycle::DaemonCycle(const DaemonConfig& config, const CycleWiring& wiring)
       conditioner_(conditioner_config(config.conditioning, config.conditioning.mode)),
       tooth_peaks_(core::ForceConditioner::tooth_period_s(config.conditioning.spindle_rpm, config.conditioning.teeth)),
       supervisor_(config.supervisor),
+      sample_gap_ns_(std::max<std::int64_t>(static_cast<std::int64_t>(config.supervisor.stale_timeout_s * 1e9),
+                                            static_cast<std::int64_t>(config.loop.period_us) * 1000)),
       controller_period_s_(static_cast<double>(config.controller.period_us) * 1e-6),
       snapshot_period_ns_(static_cast<std::int64_t>(config.telemetry.model_period_s * 1e9)) {
   if (config.controller.period_us < config.loop.period_us) {
@@ -63,13 +65,9 @@ DaemonCycle::DaemonCycle(const DaemonConfig& config, const CycleWiring& wiring)
   }
 }
 
-DaemonCycle::BlockStats DaemonCycle::condition(const hal::ForceBlock& block, std::int64_t now_ns) noexcept {
+DaemonCycle::BlockStats DaemonCycle::condition(const hal::ForceBlock& block) noexcept {
   BlockStats st;
   if (block.count == 0) return st;
-  const std::int64_t span_ns = last_block_ns_ >= 0 ? block.t_ns - last_block_ns_
-                                                   : static_cast<std::int64_t>(config_.loop.period_us) * 1000;
-  last_block_ns_ = now_ns;
-  const double dt = static_cast<double>(span_ns) * kNsToS / static_cast<double>(block.count);
   // The spread includes the previous block's newest sample: a block of one
   // sample (1 kHz CAN force frames at a 1 ms loop) must not read as flat.
   st.raw_min_n = std::isfinite(prev_raw_newest_n_) ? prev_raw_newest_n_ : std::numeric_limits<double>::infinity();
@@ -80,8 +78,17 @@ DaemonCycle::BlockStats DaemonCycle::condition(const hal::ForceBlock& block, std
     st.raw_newest_n = r;
     st.raw_min_n = std::min(st.raw_min_n, r);
     st.raw_max_n = std::max(st.raw_max_n, r);
+    // Each sample at its own time: after a stall the block holds only the
+    // newest samples, and spreading them over the loop's dt would stretch them.
+    const bool gap = last_sample_ns_ < 0 || s.t_ns - last_sample_ns_ > sample_gap_ns_;
+    const double dt =
+        last_sample_ns_ < 0 ? 0.0 : static_cast<double>(std::max<std::int64_t>(0, s.t_ns - last_sample_ns_)) * kNsToS;
+    last_sample_ns_ = std::max(last_sample_ns_, s.t_ns);
     conditioner_.add(s.fx_n, s.fy_n, dt);
-    tooth_done_ = tooth_peaks_.add(s.fx_n, s.fy_n, dt) || tooth_done_;
+    // Lost samples or a stall: the tooth spanning the gap has an unknown peak
+    // (a stale stretch, not a broken tooth); a new tooth starts here.
+    if (gap) tooth_peaks_.restart();
+    tooth_done_ = tooth_peaks_.add(s.fx_n, s.fy_n, gap ? 0.0 : dt) || tooth_done_;
   }
   if (!std::isfinite(st.raw_newest_n)) {
     st.raw_min_n = st.raw_newest_n;
@@ -170,7 +177,7 @@ bool DaemonCycle::run_cycle(const CycleContext& ctx) noexcept {
 
   const hal::Status cnc_status = wiring_.cnc.read(now, cnc_state_);
   const hal::Status force_status = wiring_.force.read(now, block_);
-  const BlockStats raw = condition(block_, now);
+  const BlockStats raw = condition(block_);
 
   core::SupervisorInput in;
   in.dt_s = dt_s;

@@ -59,7 +59,7 @@ class DaemonCycle final : public RtCycle {
     double raw_min_n = 0.0;
     double raw_max_n = 0.0;
   };
-  BlockStats condition(const hal::ForceBlock& block, std::int64_t now_ns) noexcept;
+  BlockStats condition(const hal::ForceBlock& block) noexcept;
   void emit_events(const core::SupervisorCommand& cmd, const CycleContext& ctx) noexcept;
   bool shutdown_step(hal::OverrideCommand& out, const core::SupervisorCommand& cmd, double dt_s) noexcept;
   void maybe_checkpoint(const core::SupervisorCommand& cmd, double dt_s) noexcept;
@@ -76,7 +76,8 @@ class DaemonCycle final : public RtCycle {
   hal::ForceBlock block_{};
   hal::CncState cnc_state_{};
   core::FeedControlOutput held_out_{};
-  std::int64_t last_block_ns_ = -1;
+  std::int64_t last_sample_ns_ = -1;  // stamp of the newest sample conditioned so far
+  std::int64_t sample_gap_ns_;       // samples further apart than this are a gap for the tooth tracker
   std::uint32_t cnc_write_causes_ = core::kSensorCauseNone;  // last write's, seen by the next assess
   double prev_raw_newest_n_ = std::numeric_limits<double>::quiet_NaN();  // last sample of the previous block
   double controller_period_s_;

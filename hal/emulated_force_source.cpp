@@ -83,6 +83,9 @@ Status EmulatedForceSource::read(std::int64_t now_ns, ForceBlock& out) noexcept 
   }
   const std::size_t scans = words.size() / 3;
   const std::size_t first = scans > kMaxForceSamplesPerBlock ? scans - kMaxForceSamplesPerBlock : 0;
+  // The newest scan is the machine's "now"; the others one scan period apart
+  // before it. Scans dropped here or lost in a long advance leave a gap.
+  const double scan_period_ns = 1e9 / machine_.model().adc().scan_rate_hz;
   for (std::size_t s = first; s < scans; ++s) {
     std::array<double, 3> n{};
     bool valid = true;
@@ -115,7 +118,8 @@ Status EmulatedForceSource::read(std::int64_t now_ns, ForceBlock& out) noexcept 
     if (!std::isfinite(n[0]) || !std::isfinite(n[1]) || !std::isfinite(n[2])) {
       out.fault_flags |= kSensorFaultNotFinite;
     }
-    out.samples[out.count++] = ForceSample{n[0], n[1], n[2]};
+    const auto age_ns = static_cast<std::int64_t>(std::llround(static_cast<double>(scans - 1 - s) * scan_period_ns));
+    out.samples[out.count++] = ForceSample{n[0], n[1], n[2], now_ns - age_ns};
   }
   if (out.count == 0) out.fault_flags |= kSensorFaultStale;
   if (out.fault_flags == kSensorFaultNone) return Status::kOk;

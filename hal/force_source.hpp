@@ -22,14 +22,17 @@ namespace cncfnn::hal {
 /// Most samples one read() can return (100 kS/s A/D over a 500 us period).
 inline constexpr std::size_t kMaxForceSamplesPerBlock = 64;
 
-/// One force sample in the dynamometer's frame.
+/// One force sample in the dynamometer's frame, with its own time: the loop
+/// period says nothing about when a sample was taken (after a stall a block
+/// holds only the newest samples; lost ones leave a gap in the stamps).
 struct ForceSample {
   double fx_n = 0.0;
   double fy_n = 0.0;
   double fz_n = 0.0;
+  std::int64_t t_ns = 0;  ///< when it was measured (monotonic, the caller's clock); non-decreasing
 };
 
-/// The samples of one loop period, newest last.
+/// The samples of one loop period, oldest first, newest last.
 struct ForceBlock {
   std::array<ForceSample, kMaxForceSamplesPerBlock> samples{};
   std::size_t count = 0;

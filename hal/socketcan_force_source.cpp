@@ -28,6 +28,8 @@ void SocketCanForceSource::configure() {
 void SocketCanForceSource::start(std::int64_t now_ns) noexcept {
   force_stream_.start(now_ns);
   heartbeat_stream_.start(now_ns);
+  last_read_ns_ = now_ns;
+  accepted_in_read_ = 0;
   node_fault_ = false;
   active_ = true;
 }
@@ -88,6 +90,16 @@ Status SocketCanForceSource::process(std::span<const CanRxEntry> frames, std::in
   if (node_fault_) flags |= kSensorFaultRange;
   bus_.copy_counters_to(stats_);
 
+  // A frame's time is its receive time; without kernel stamps, the frames of
+  // one read arrived evenly over the time since the previous read. Those that
+  // overflowed the block (a late read) leave a gap before the kept ones.
+  for (std::size_t i = 0; i < out.count; ++i) {
+    const auto index = static_cast<std::int64_t>(accepted_in_read_ - out.count + i);
+    out.samples[i].t_ns = last_read_ns_ + (index + 1) * (now_ns - last_read_ns_) /
+                                              static_cast<std::int64_t>(accepted_in_read_);
+  }
+  accepted_in_read_ = 0;
+  last_read_ns_ = now_ns;
   out.fault_flags = flags;
   out.t_ns = out.count > 0 ? now_ns : force_stream_.last_ns();
   if (flags & kSensorFaultStale) return Status::kStale;
@@ -112,6 +124,7 @@ std::uint32_t SocketCanForceSource::handle_force(const can::Frame& f, std::int64
     return kSensorFaultRange;
   }
   ++stats_.frames_accepted;
+  ++accepted_in_read_;
   if (out.count == out.samples.size()) {  // keep the newest samples
     std::move(out.samples.begin() + 1, out.samples.end(), out.samples.begin());
     --out.count;

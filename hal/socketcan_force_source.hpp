@@ -56,6 +56,8 @@ class SocketCanForceSource final : public ForceSource {
   CanRxStream heartbeat_stream_;
   CanBusState bus_;
   SocketCanStats stats_;
+  std::int64_t last_read_ns_ = 0;     // previous process(): the frames of this one arrived after it
+  std::size_t accepted_in_read_ = 0;  // force frames accepted in this process(), kept or not
   bool node_fault_ = false;
   bool active_ = false;
 };

@@ -26,6 +26,16 @@ TEST(ToothPeakTracker, OnePeakPerToothPeriodOfTheResultant) {
   EXPECT_NEAR(last_peak, 800.0, 1.0);
 }
 
+TEST(ToothPeakTracker, RestartDropsTheToothSpanningAGap) {
+  ToothPeakTracker t(0.010);
+  for (int i = 0; i < 5; ++i) EXPECT_FALSE(t.add(900.0, 0.0, 0.001));  // half a tooth at 900 N
+  t.restart();                                                          // a gap: that tooth is unknown
+  bool done = false;
+  for (int i = 0; i < 10 && !done; ++i) done = t.add(100.0, 0.0, 0.001);
+  ASSERT_TRUE(done);  // one whole tooth after the restart, not half of one
+  EXPECT_EQ(t.peak_n(), 100.0);  // the 900 N before the gap is not in it
+}
+
 TEST(ToothPeakTracker, SkipsNonFiniteSamples) {
   ToothPeakTracker t(0.001);
   (void)t.add(std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0005);

@@ -30,3 +30,5 @@ cncfnn_add_test(test_daemon_cycle_can_link SOURCES daemon_cycle_can_link_test.cp
 target_compile_definitions(test_daemon_cycle_can_link PRIVATE CNCFNN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 cncfnn_add_test(test_daemon_cycle_snapshot SOURCES daemon_cycle_snapshot_test.cpp LIBS cncfnn_daemon_cycle cncfnn_sim)
 target_compile_definitions(test_daemon_cycle_snapshot PRIVATE CNCFNN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+cncfnn_add_test(test_daemon_cycle_stall SOURCES daemon_cycle_stall_test.cpp LIBS cncfnn_daemon_cycle cncfnn_sim)
+target_compile_definitions(test_daemon_cycle_stall PRIVATE CNCFNN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

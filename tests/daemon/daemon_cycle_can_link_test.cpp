@@ -29,7 +29,7 @@ class OneSampleForce final : public hal::ForceSource {
     out.count = 1;
     out.t_ns = now_ns;
     out.fault_flags = 0;
-    out.samples[0] = {600.0 * (1.0 + 0.3 * std::sin(2.0 * std::numbers::pi * 40.0 * t_s)), 0.0, 0.0};
+    out.samples[0] = {600.0 * (1.0 + 0.3 * std::sin(2.0 * std::numbers::pi * 40.0 * t_s)), 0.0, 0.0, now_ns};
     return hal::Status::kOk;
   }
 };

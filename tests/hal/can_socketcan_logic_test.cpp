@@ -221,6 +221,26 @@ TEST_F(ForceSourceLogic, FullBlockKeepsTheNewestSamples) {
   EXPECT_EQ(src_.stats().block_overflows, 6u);
 }
 
+TEST_F(ForceSourceLogic, SamplesAreStampedOverTheTimeSinceThePreviousRead) {
+  ASSERT_EQ(feed({data(force(0)), data(heartbeat(0))}, 1 * kMs), Status::kOk);
+  EXPECT_EQ(block_.samples[0].t_ns, 1 * kMs);
+  ASSERT_EQ(feed({data(force(1)), data(force(2)), data(force(3)), data(force(4))}, 5 * kMs), Status::kOk);
+  ASSERT_EQ(block_.count, 4u);
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_EQ(block_.samples[i].t_ns, static_cast<std::int64_t>(2 + i) * kMs);
+  // A late read: 100 frames over 100 ms, the newest 64 kept at their own
+  // times, the 36 that overflowed leave a gap after the previous sample.
+  std::vector<CanRxEntry> frames;
+  std::uint8_t c = 5;
+  for (int i = 0; i < 100; ++i) {
+    frames.push_back(data(force(c)));
+    c = can::next_counter(c);
+  }
+  ASSERT_EQ(feed(frames, 105 * kMs), Status::kOk);
+  ASSERT_EQ(block_.count, kMaxForceSamplesPerBlock);
+  EXPECT_EQ(block_.samples[0].t_ns, 42 * kMs);
+  EXPECT_EQ(block_.samples[63].t_ns, 105 * kMs);
+}
+
 TEST_F(ForceSourceLogic, NotActiveAfterDeactivate) {
   src_.deactivate();
   EXPECT_EQ(feed({data(force(0))}, 1 * kMs), Status::kNotActive);

@@ -50,6 +50,24 @@ TEST(EmulatedForceSource, DecodesEveryWordLikeTheSimulatorsOwnDecoder) {
   }
 }
 
+TEST(EmulatedForceSource, SamplesCarryTheirScanTimesAndAStallLeavesAGap) {
+  Rig rig;
+  ASSERT_EQ(rig.step(), Status::kOk);
+  const double scan_ns = 1e9 / rig.machine.model().adc().scan_rate_hz;
+  ASSERT_GT(rig.block.count, 1u);
+  EXPECT_EQ(rig.block.samples[rig.block.count - 1].t_ns, rig.now);  // the newest scan is "now"
+  for (std::size_t s = 1; s < rig.block.count; ++s) {
+    EXPECT_NEAR(static_cast<double>(rig.block.samples[s].t_ns - rig.block.samples[s - 1].t_ns), scan_ns, 1.0);
+  }
+  const std::int64_t last_before = rig.block.samples[rig.block.count - 1].t_ns;
+  rig.now += 99 * kMs;  // a 100 ms late read: only the newest scans are left
+  ASSERT_EQ(rig.step(), Status::kOk);
+  EXPECT_EQ(rig.block.count, kMaxForceSamplesPerBlock);
+  EXPECT_EQ(rig.block.samples[rig.block.count - 1].t_ns, rig.now);
+  EXPECT_NEAR(static_cast<double>(rig.block.samples[1].t_ns - rig.block.samples[0].t_ns), scan_ns, 1.0);
+  EXPECT_GT(rig.block.samples[0].t_ns - last_before, 90 * kMs);  // the samples in between are lost: a gap
+}
+
 TEST(EmulatedForceSource, ForceInTheCutMatchesTheMachinesGroundTruth) {
   Rig rig;
   for (int i = 0; i < 3000; ++i) (void)rig.step();
