@@ -118,6 +118,7 @@ CanBusPeer::CanBusPeer(const CanPeerConfig& config, PeerPlant& plant, std::vecto
       plant_(plant),
       faults_(std::move(faults)),
       delayed_(kDelayCapacity),
+      skipped_(kMaxSkippedSpans),
       rng_(config.seed),
       command_counter_(static_cast<std::uint8_t>(config.bus.max_counter_delta)) {
   hal::validate_or_throw(config_.bus, "peer.bus");
@@ -278,6 +279,11 @@ void CanBusPeer::step(std::int64_t t_ns) noexcept {
   // it missed: skip them instead of sending a burst the receivers would drop.
   if (due > force_index_ + kMaxForceBurst) {
     stats_.samples_skipped += due - kMaxForceBurst - force_index_;
+    if (skipped_count_ < skipped_.size()) {
+      skipped_[skipped_count_++] = {force_index_, due - kMaxForceBurst - force_index_};
+    } else {
+      ++stats_.skipped_spans_lost;
+    }
     force_index_ = due - kMaxForceBurst;
   }
   for (; force_index_ < due; ++force_index_) {

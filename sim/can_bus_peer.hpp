@@ -136,6 +136,15 @@ enum class PeerFault : std::uint8_t {
 
 enum class PeerNode : std::uint8_t { kDynamometer, kGateway };
 
+/// Force samples one step skipped because the peer fell behind real time
+/// (the host or the VM did not run it): indices [first, first + count) of
+/// the force stream, sample i being due at (i + 1) / force_rate_hz. Lets a
+/// test tell a starved peer from frames lost on the way.
+struct SkippedSpan {
+  std::uint64_t first = 0;
+  std::uint64_t count = 0;
+};
+
 struct FaultWindow {
   PeerFault kind = PeerFault::kSilent;
   PeerNode node = PeerNode::kDynamometer;
@@ -159,6 +168,7 @@ struct CanPeerConfig {
 struct CanPeerStats {
   std::uint64_t force_sent = 0;
   std::uint64_t samples_skipped = 0;  ///< not measured: the peer fell behind real time
+  std::uint64_t skipped_spans_lost = 0;  ///< skips beyond the span log's capacity
   std::int64_t max_step_gap_ns = 0;   ///< longest time between two step() calls (stalls)
   std::uint64_t status_sent = 0;
   std::uint64_t heartbeats_sent = 0;
@@ -188,6 +198,11 @@ class CanBusPeer {
   void accept_command(const hal::can::Frame& f, std::int64_t t_ns) noexcept;
   [[nodiscard]] const CanPeerStats& stats() const noexcept { return stats_; }
   [[nodiscard]] bool control_accepted() const noexcept { return control_accepted_; }
+  /// The skips so far, oldest first (the first kMaxSkippedSpans of them).
+  [[nodiscard]] std::span<const SkippedSpan> skipped_spans() const noexcept {
+    return {skipped_.data(), skipped_count_};
+  }
+  static constexpr std::size_t kMaxSkippedSpans = 65536;
   /// The operator presses cycle start at the panel: releases a latched hold.
   void operator_cycle_start() noexcept;
   /// A hold the daemon requested is latched and waits for the operator.
@@ -210,6 +225,8 @@ class CanBusPeer {
   std::vector<FaultWindow> faults_;
   hal::CanSocket socket_;
   std::vector<Pending> delayed_;  // ring, sized at construction
+  std::vector<SkippedSpan> skipped_;  // sized at construction
+  std::size_t skipped_count_ = 0;
   std::size_t delayed_head_ = 0;
   std::size_t delayed_count_ = 0;
   std::mt19937_64 rng_;

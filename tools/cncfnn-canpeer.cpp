@@ -214,6 +214,13 @@ int main(int argc, char** argv) {
         static_cast<double>(s.max_step_gap_ns) / 1e6, peer.control_accepted() ? 1 : 0, peer.hold_latched() ? 1 : 0,
         static_cast<unsigned long long>(s.operator_releases), plant->feed_hold() ? 1 : 0,
         plant->actual_feed_mm_per_min());
+    // Which samples were not measured (first:count), for tests that judge
+    // delivery against what the peer actually produced.
+    std::printf("canpeer: skipped_spans_lost=%llu skipped_spans=", static_cast<unsigned long long>(s.skipped_spans_lost));
+    for (const auto& k : peer.skipped_spans()) {
+      std::printf("%llu:%llu,", static_cast<unsigned long long>(k.first), static_cast<unsigned long long>(k.count));
+    }
+    std::printf("\n");
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "cncfnn-canpeer: %s\n", e.what());

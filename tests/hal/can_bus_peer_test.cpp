@@ -138,6 +138,18 @@ TEST(CanPeer, BabbleRateIsPerMillisecondWhateverTheStepPeriod) {
   EXPECT_EQ(peer.stats().max_step_gap_ns, 4 * kMs);
 }
 
+TEST(CanPeer, SamplesSkippedAfterAStallAreLoggedByIndex) {
+  ProfilePlant plant(ProfilePlant::Params{});
+  CanBusPeer peer(peer_config(), plant, {});
+  peer.step(1 * kMs);    // sample 0
+  peer.step(101 * kMs);  // 100 due: the newest 8 are sent, 92 were never measured
+  ASSERT_EQ(peer.skipped_spans().size(), 1u);
+  EXPECT_EQ(peer.skipped_spans()[0].first, 1u);
+  EXPECT_EQ(peer.skipped_spans()[0].count, 92u);
+  EXPECT_EQ(peer.stats().samples_skipped, 92u);
+  EXPECT_EQ(peer.stats().force_sent, 9u);
+}
+
 TEST(CanPeer, BadFaultWindowIsRejectedWithItsIndex) {
   ProfilePlant plant(ProfilePlant::Params{});
   FaultWindow w;

@@ -261,6 +261,29 @@ TEST(CanPeerHil, LoopRegulatesAndEveryInjectedFaultIsDetectedAndRecovered) {
 // The peer with the simulated machine (sim::MachineModel of the paper's
 // scenario): cutting force arrives over the bus, an override command is
 // applied with the FANUC timing and shows in the status frames and the force.
+//
+// Under TCG on a loaded host the guest does not run all the time: its
+// CLOCK_MONOTONIC goes on while the peer (which then skips the samples it
+// never measured) or this loop does nothing. Each window is therefore judged
+// on the guest's own clock against what the peer actually produced in it
+// (its skipped_spans) and this loop's own gaps: a window where the guest
+// stalled (the peer produced fewer than kMinSamples, or this loop stood still
+// for more than kVoidStallMs) is void, not failed; in any other window most
+// of what was produced must arrive and be accepted, whatever the load.
+constexpr long kMinSamples = 50;          // enough for a mean over the tooth ripple
+constexpr double kVoidStallMs = 100.0;    // beyond this the socket queue may overflow
+
+struct SampleWindow {
+  const char* name;
+  double a_s;
+  double b_s;
+  double sum_n = 0.0;        // |Fxy| of the samples read in the window
+  long samples = 0;
+  long accepted = 0;         // frames accepted (block overflows included)
+  double loop_gap_ms = 0.0;  // this loop's longest gap in the window
+  bool contains(double t_s) const { return t_s >= a_s && t_s < b_s; }
+};
+
 TEST(CanPeerHil, MachinePlantFollowsOverrideCommandsOverTheBus) {
   SocketCanConfig cfg;
   cfg.interface = "vcan0";
@@ -283,27 +306,28 @@ TEST(CanPeerHil, MachinePlantFollowsOverrideCommandsOverTheBus) {
   cnc.activate();
   ForceBlock block;
   CncState state;
-  double sum_full = 0, sum_half = 0;
-  int n_full = 0, n_half = 0;
+  SampleWindow windows[2] = {{"100 %", 1.5, 2.0}, {"50 %", 3.5, total_s - 0.05}};
   double applied_after_ms = -1.0;
   double feed_full = 0.0, feed_half = 0.0;
   const double command_at_s = 2.0;
+  double prev_t_s = 0.0;
+  std::uint64_t accepted_before = 0;
   while (true) {
     const std::int64_t now = now_ns();
     const double t_s = static_cast<double>(now - t0) / kS;
     if (t_s > total_s - 0.05) break;
     (void)force.read(now, block);
     const Status cs = cnc.read(now, state);
-    for (std::size_t i = 0; i < block.count; ++i) {
-      const double f = std::hypot(block.samples[i].fx_n, block.samples[i].fy_n);
-      if (t_s >= 1.5 && t_s < 2.0) {
-        sum_full += f;
-        ++n_full;
-      } else if (t_s >= 3.5) {
-        sum_half += f;
-        ++n_half;
-      }
+    const std::uint64_t accepted = force.stats().frames_accepted;
+    for (auto& w : windows) {
+      if (!w.contains(t_s)) continue;
+      for (std::size_t i = 0; i < block.count; ++i) w.sum_n += std::hypot(block.samples[i].fx_n, block.samples[i].fy_n);
+      w.samples += static_cast<long>(block.count);
+      w.accepted += static_cast<long>(accepted - accepted_before);
+      w.loop_gap_ms = std::max(w.loop_gap_ms, (t_s - prev_t_s) * 1000);
     }
+    accepted_before = accepted;
+    prev_t_s = t_s;
     if (cs == Status::kOk && t_s < command_at_s) feed_full = state.actual_feed_mm_per_min;
     if (cs == Status::kOk && t_s >= 3.5) feed_half = state.actual_feed_mm_per_min;
     if (t_s >= command_at_s && applied_after_ms < 0 && state.applied_override_pct == 50) {
@@ -318,31 +342,48 @@ TEST(CanPeerHil, MachinePlantFollowsOverrideCommandsOverTheBus) {
     clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
   }
   double peer_stall_ms = 0.0;
-  const int wstatus = finish_peer(peer, peer_stall_ms);
+  std::string peer_out;
+  const int wstatus = finish_peer(peer, peer_stall_ms, &peer_out);
   EXPECT_TRUE(WIFEXITED(wstatus) && WEXITSTATUS(wstatus) == 0) << "peer exit status " << wstatus;
-  // 500 samples are due in each window; under TCG on a loaded host the
-  // peer's machine model falls behind real time (then sends in bursts), so
-  // only a usable number is required here.
-  ASSERT_GT(n_full, 50);
-  ASSERT_GT(n_half, 50);
-  const double full = sum_full / n_full;
-  const double half = sum_half / n_half;
-  std::printf("HIL-TIMING machine plant: mean |Fxy| %.0f N at 100 %%, %.0f N at 50 %%; feed %.0f -> %.0f mm/min; "
-              "50 %% reported applied %.1f ms after the command; %d + %d samples in the two 0.5 s windows, "
-              "%llu frames rejected\n",
-              full, half, feed_full, feed_half, applied_after_ms, n_full, n_half,
-              static_cast<unsigned long long>(force.stats().rejected_total()));
-  EXPECT_GT(full, 50.0);
-  EXPECT_LT(half, 0.8 * full);
+  const char* mode = std::getenv("CNCFNN_HIL_RUN_MODE");
+  const bool on_can_host = mode && std::string(mode) == "host";
+  bool usable[2] = {false, false};
+  for (int k = 0; k < 2; ++k) {
+    const SampleWindow& w = windows[k];
+    const long produced = test::peer_samples_produced(peer_out, 1000.0, w.a_s, w.b_s);
+    ASSERT_GE(produced, 0) << "the peer did not report the samples it skipped: " << peer_out;
+    const bool starved = !on_can_host && (produced < kMinSamples || w.loop_gap_ms > kVoidStallMs);
+    std::printf("HIL-TIMING machine plant, window %s (%.2f-%.2f s): peer produced %ld of %.0f samples, %ld accepted, "
+                "%ld read; this loop's longest gap %.1f ms%s\n",
+                w.name, w.a_s, w.b_s, produced, (w.b_s - w.a_s) * 1000, w.accepted, w.samples, w.loop_gap_ms,
+                starved ? ": VOID (the guest stalled)" : "");
+    if (starved) continue;
+    // What was produced arrives: half of it, since a peer running behind
+    // sends up to 8 samples and one step late, which shifts frames across
+    // the window's edges; a real loss (rejected or undelivered frames) is
+    // most of them.
+    EXPECT_GE(w.accepted, produced / 2) << "window " << w.name << ": " << w.accepted << " of " << produced
+                                              << " produced samples accepted";
+    EXPECT_GE(w.samples, kMinSamples) << "window " << w.name;
+    usable[k] = w.samples >= kMinSamples;
+  }
+  std::printf("HIL-TIMING machine plant: feed %.0f -> %.0f mm/min; 50 %% reported applied %.1f ms after the command; "
+              "%llu frames rejected; peer's longest stall %.1f ms\n",
+              feed_full, feed_half, applied_after_ms, static_cast<unsigned long long>(force.stats().rejected_total()),
+              peer_stall_ms);
+  if (usable[0] && usable[1]) {
+    const double full = windows[0].sum_n / static_cast<double>(windows[0].samples);
+    const double half = windows[1].sum_n / static_cast<double>(windows[1].samples);
+    std::printf("HIL-TIMING machine plant: mean |Fxy| %.0f N at 100 %%, %.0f N at 50 %%\n", full, half);
+    EXPECT_GT(full, 50.0);
+    EXPECT_LT(half, 0.8 * full);
+  }
   EXPECT_NEAR(feed_full, 140.0, 3.0);
   EXPECT_NEAR(feed_half, 70.0, 3.0);
   // One PMC scan (8 ms) to latch, one status period (8 ms) to report, frame
-  // latency. Under TCG the peer's machine model (10 kHz A/D scans) competes
-  // with everything else on the host and has been seen 250 ms late: there the
-  // test only requires the command to be applied within a second.
-  const char* mode = std::getenv("CNCFNN_HIL_RUN_MODE");
-  const bool on_can_host = mode && std::string(mode) == "host";
-  std::printf("HIL-TIMING machine plant: peer's longest stall %.1f ms\n", peer_stall_ms);
+  // latency. Under TCG the peer's machine model competes with everything
+  // else on the host and has been seen 250 ms late: there the test only
+  // requires the command to be applied within a second.
   EXPECT_GE(applied_after_ms, 0.0);
   EXPECT_LE(applied_after_ms, on_can_host ? 8.0 + 8.0 + 2.0 + 2.0 : 1000.0);
 }

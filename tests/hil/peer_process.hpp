@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -61,6 +62,28 @@ inline int finish_peer(const PeerProcess& p, double& stall_ms, std::string* outp
 inline double peer_counter(const std::string& out, const std::string& key) {
   const auto at = out.find(" " + key + "=");
   return at == std::string::npos ? std::nan("") : std::stod(out.substr(at + key.size() + 2));
+}
+
+/// Force samples the peer produced for [a_s, b_s) of its time line at
+/// `rate_hz` (sample i due at (i + 1) / rate_hz): those due minus those it
+/// skipped because it fell behind real time ("skipped_spans=first:count,..."
+/// in its output). -1 if the peer did not report its skips.
+inline long peer_samples_produced(const std::string& out, double rate_hz, double a_s, double b_s) {
+  const auto at = out.find("skipped_spans=");
+  if (at == std::string::npos || peer_counter(out, "skipped_spans_lost") != 0.0) return -1;
+  const auto lo = static_cast<long long>(std::ceil(a_s * rate_hz)) - 1;  // first index due at or after a_s
+  const auto hi = static_cast<long long>(std::ceil(b_s * rate_hz)) - 1;  // first index due at or after b_s
+  long long produced = hi - lo;
+  std::size_t pos = at + 14;
+  while (pos < out.size() && out[pos] >= '0' && out[pos] <= '9') {
+    std::size_t used = 0;
+    const long long first = std::stoll(out.substr(pos), &used);
+    pos += used + 1;  // ':'
+    const long long count = std::stoll(out.substr(pos), &used);
+    pos += used + 1;  // ','
+    produced -= std::max(0LL, std::min(hi, first + count) - std::max(lo, first));
+  }
+  return static_cast<long>(produced);
 }
 
 }  // namespace cncfnn::test
