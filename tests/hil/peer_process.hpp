@@ -71,8 +71,11 @@ inline double peer_counter(const std::string& out, const std::string& key) {
 inline long peer_samples_produced(const std::string& out, double rate_hz, double a_s, double b_s) {
   const auto at = out.find("skipped_spans=");
   if (at == std::string::npos || peer_counter(out, "skipped_spans_lost") != 0.0) return -1;
-  const auto lo = static_cast<long long>(std::ceil(a_s * rate_hz)) - 1;  // first index due at or after a_s
-  const auto hi = static_cast<long long>(std::ceil(b_s * rate_hz)) - 1;  // first index due at or after b_s
+  // Every index below force_sent + samples_skipped was sent or skipped; a
+  // peer that stalled into its end never got to the rest.
+  const auto handled = static_cast<long long>(peer_counter(out, "force_sent") + peer_counter(out, "samples_skipped"));
+  const auto lo = std::min(handled, static_cast<long long>(std::ceil(a_s * rate_hz)) - 1);  // first due at/after a_s
+  const auto hi = std::min(handled, static_cast<long long>(std::ceil(b_s * rate_hz)) - 1);  // first due at/after b_s
   long long produced = hi - lo;
   std::size_t pos = at + 14;
   while (pos < out.size() && out[pos] >= '0' && out[pos] <= '9') {
