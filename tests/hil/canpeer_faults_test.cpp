@@ -405,7 +405,10 @@ TEST(CanPeerHil, MachinePlantFollowsOverrideCommandsOverTheBus) {
     const double half = windows[1].sum_n / static_cast<double>(windows[1].samples);
     std::printf("HIL-TIMING machine plant: mean |Fxy| %.0f N at 100 %%, %.0f N at 50 %%\n", full, half);
     EXPECT_GT(full, 50.0);
-    EXPECT_LT(half, 0.8 * full);
+    // At half the feed per tooth the model's mean force is about 0.78 of the
+    // full one; the samples a starved peer did produce shift that (0.76-0.81
+    // seen under a CPU hog), an override that was not applied gives 1.
+    EXPECT_LT(half, 0.9 * full);
   }
   // The feed the status reports needs the machine to have run up to then.
   if (usable[0]) {
