@@ -40,3 +40,5 @@ target_compile_definitions(test_daemon_lifecycle PRIVATE
 add_dependencies(test_daemon_lifecycle cncfnnd)
 cncfnn_add_test(test_signal_policy SOURCES signal_policy_test.cpp LIBS cncfnn_daemon)
 cncfnn_add_test(test_model_persistence SOURCES model_persistence_test.cpp LIBS cncfnn_daemon)
+cncfnn_add_test(test_daemon_cycle_stall SOURCES daemon_cycle_stall_test.cpp LIBS cncfnn_daemon_cycle cncfnn_sim)
+target_compile_definitions(test_daemon_cycle_stall PRIVATE CNCFNN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -6,6 +6,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -38,8 +40,9 @@ inline PeerProcess spawn_peer(const std::vector<std::string>& args) {
 }
 
 /// Waits for the peer, echoes its output, returns its wait status and its
-/// longest stall (max_step_gap_ms, -1 if not reported) in `stall_ms`.
-inline int finish_peer(const PeerProcess& p, double& stall_ms) {
+/// longest stall (max_step_gap_ms, -1 if not reported) in `stall_ms`; its
+/// output in `output` if given.
+inline int finish_peer(const PeerProcess& p, double& stall_ms, std::string* output = nullptr) {
   std::string out;
   char buf[512];
   for (ssize_t n; (n = read(p.out_fd, buf, sizeof buf)) > 0;) out.append(buf, static_cast<std::size_t>(n));
@@ -51,7 +54,39 @@ inline int finish_peer(const PeerProcess& p, double& stall_ms) {
   if (const auto at = out.find("max_step_gap_ms="); at != std::string::npos) {
     stall_ms = std::stod(out.substr(at + 16));
   }
+  if (output != nullptr) *output = out;
   return wstatus;
+}
+
+/// The number after "key=" in the peer's exit counters, NaN if absent.
+inline double peer_counter(const std::string& out, const std::string& key) {
+  const auto at = out.find(" " + key + "=");
+  return at == std::string::npos ? std::nan("") : std::stod(out.substr(at + key.size() + 2));
+}
+
+/// Force samples the peer produced for [a_s, b_s) of its time line at
+/// `rate_hz` (sample i due at (i + 1) / rate_hz): those due minus those it
+/// skipped because it fell behind real time ("skipped_spans=first:count,..."
+/// in its output). -1 if the peer did not report its skips.
+inline long peer_samples_produced(const std::string& out, double rate_hz, double a_s, double b_s) {
+  const auto at = out.find("skipped_spans=");
+  if (at == std::string::npos || peer_counter(out, "skipped_spans_lost") != 0.0) return -1;
+  // Every index below force_sent + samples_skipped was sent or skipped; a
+  // peer that stalled into its end never got to the rest.
+  const auto handled = static_cast<long long>(peer_counter(out, "force_sent") + peer_counter(out, "samples_skipped"));
+  const auto lo = std::min(handled, static_cast<long long>(std::ceil(a_s * rate_hz)) - 1);  // first due at/after a_s
+  const auto hi = std::min(handled, static_cast<long long>(std::ceil(b_s * rate_hz)) - 1);  // first due at/after b_s
+  long long produced = hi - lo;
+  std::size_t pos = at + 14;
+  while (pos < out.size() && out[pos] >= '0' && out[pos] <= '9') {
+    std::size_t used = 0;
+    const long long first = std::stoll(out.substr(pos), &used);
+    pos += used + 1;  // ':'
+    const long long count = std::stoll(out.substr(pos), &used);
+    pos += used + 1;  // ','
+    produced -= std::max(0LL, std::min(hi, first + count) - std::max(lo, first));
+  }
+  return static_cast<long>(produced);
 }
 
 }  // namespace cncfnn::test
