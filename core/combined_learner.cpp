@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 #include <utility>
 
 namespace cncfnn::core {
@@ -16,6 +18,15 @@ CombinedLearner::CombinedLearner(const FnnNetwork& network, const CombinedLearni
       phi_(Eigen::VectorXd::Zero(network.rules())),
       delta_(Eigen::VectorXd::Zero(network.rules())) {
   config_.validate();
+  // The centre guard needs room for every term of an input min_centre_gap
+  // apart inside the universe (the same expression as its bound of centre 0).
+  const int terms = network.shape().terms;
+  if (kUniverse - config_.min_centre_gap * (terms - 1) < -kUniverse) {
+    throw std::invalid_argument("CombinedLearningConfig: min_centre_gap = " + std::to_string(config_.min_centre_gap) +
+                                ": must be at most " + std::to_string(2.0 * kUniverse / (terms - 1)) + " for " +
+                                std::to_string(terms) + " terms (the universe's width " +
+                                std::to_string(static_cast<int>(2.0 * kUniverse)) + " / (terms - 1))");
+  }
   const int m = network.shape().outputs;
   rls_.reserve(static_cast<std::size_t>(m));
   jac_.reserve(static_cast<std::size_t>(m));
@@ -233,13 +244,24 @@ std::uint32_t CombinedLearner::apply_guards(FnnParams& p) const noexcept {
       const double c_ref = reference_.centre(i, j);
       p.centre(i, j) = clamp_to(p.centre(i, j), c_ref - trust, c_ref + trust);
     }
-    // Centres ordered and inside the universe: sweep up, then down.
+    // Centres ordered at least `gap` apart inside [-U, U] (after the trust
+    // region: where the two disagree the order wins). The set is not empty
+    // since gap (t - 1) <= 2U (checked when the learner is built). Sweep up:
+    // centre j at least gap above centre j-1 and at most U - gap (t-1-j), so
+    // the t-1-j centres above it still fit below U (lo <= hi then holds; an
+    // ulp of rounding is taken from the gap, never from the universe). Sweep
+    // down: at most gap below centre j+1. Only centres that break the order
+    // move. (The Euclidean projection onto the set, isotonic regression,
+    // moves both sides of a violation; tried, it made
+    // QuadraticCostConvergesFasterThanThePapersQuarticCost take 22207 steps
+    // instead of 2417.)
     p.centre(i, 0) = clamp_to(p.centre(i, 0), -kUniverse, kUniverse - gap * (t - 1));
     for (int j = 1; j < t; ++j) {
-      p.centre(i, j) = clamp_to(p.centre(i, j), p.centre(i, j - 1) + gap, kUniverse);
+      const double hi = kUniverse - gap * (t - 1 - j);
+      p.centre(i, j) = clamp_to(p.centre(i, j), std::min(p.centre(i, j - 1) + gap, hi), hi);
     }
     for (int j = t - 2; j >= 0; --j) {
-      p.centre(i, j) = clamp_to(p.centre(i, j), -kUniverse, p.centre(i, j + 1) - gap);
+      p.centre(i, j) = clamp_to(p.centre(i, j), -kUniverse, std::max(p.centre(i, j + 1) - gap, -kUniverse));
     }
     const double a = config_.gain_ratio_min * reference_.wa(i);
     const double b = config_.gain_ratio_max * reference_.wa(i);

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <limits>
 #include <random>
+#include <stdexcept>
 #include <string>
 
 #include "core/fnn_defaults.hpp"
@@ -155,6 +156,58 @@ TEST(CombinedLearner, GuardsKeepWidthsCentresAndGainsInTheirSets) {
     ASSERT_LE(p.wf(0), c.gain_ratio_max + 1e-12);
   }
   EXPECT_TRUE(clamped);
+}
+
+/// One EBP step with every rate 0: the candidate is the network's parameters,
+/// so only the guards act on it.
+FnnParams guarded(FnnNetwork& net, const CombinedLearningConfig& base) {
+  CombinedLearningConfig c = base;
+  c.rate_mode = RateMode::kFixed;
+  c.eta_wa = c.eta_centre = c.eta_sigma = c.eta_wf = 0.0;
+  CombinedLearner learner(net, c);
+  net.forward(Eigen::Vector2d(0.0, 0.0));
+  Eigen::VectorXd e(1);
+  e(0) = 1.0;
+  EXPECT_TRUE(learner.ebp_step(net, e).updated);
+  return net.params();
+}
+
+TEST(CombinedLearner, CentresPiledAtTheUpperEdgeAreOrderedInsideTheUniverse) {
+  FnnNetwork net = default_network();
+  CombinedLearningConfig c;  // min_centre_gap 0.25
+  // Centre 5 closer than one gap to the edge: no room above it for centre 6.
+  net.mutable_params().centre.row(0) << -6.0, -4.0, -2.0, 0.0, 2.0, 5.9, 6.0;
+  const FnnParams p = guarded(net, c);
+  // c6 at the edge, c5 one gap below it.
+  const std::array<double, 7> want{-6.0, -4.0, -2.0, 0.0, 2.0, 5.75, 6.0};
+  for (int j = 0; j < 7; ++j) EXPECT_NEAR(p.centre(0, j), want[static_cast<std::size_t>(j)], 1e-12) << j;
+  EXPECT_EQ(p.centre.row(1), default_network().params().centre.row(1));  // ordered already: untouched
+}
+
+TEST(CombinedLearner, CentresAllBeyondTheEdgeAreSpreadOverTheUniverseWhenTheGapLeavesNoRoom) {
+  FnnNetwork net = default_network();
+  CombinedLearningConfig c;
+  c.min_centre_gap = 2.0;  // the largest gap 7 terms fit: 6 x 2 = 12
+  net.mutable_params().centre.row(0).setConstant(9.0);
+  const FnnParams p = guarded(net, c);
+  for (int j = 0; j < 7; ++j) EXPECT_NEAR(p.centre(0, j), -6.0 + 2.0 * j, 1e-12) << j;
+}
+
+TEST(CombinedLearner, MinCentreGapTheTermsCannotFitInTheUniverseIsRejected) {
+  FnnShape s;
+  s.terms = 15;
+  const FnnNetwork net(s, default_params(s, std::vector<double>{1.0, 1.0}, std::vector<double>{1.0}));
+  CombinedLearningConfig c;
+  c.min_centre_gap = 1.0;  // 14 gaps of 1 > 12
+  try {
+    CombinedLearner learner(net, c);
+    FAIL() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("min_centre_gap = 1"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("15 terms"), std::string::npos) << e.what();
+  }
+  c.min_centre_gap = 0.85;  // 11.9
+  EXPECT_NO_THROW(CombinedLearner fits(net, c));
 }
 
 TEST(CombinedLearner, NonFiniteErrorIsRejectedAndTheLastGoodParametersKept) {
