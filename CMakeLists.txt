@@ -11,6 +11,7 @@ endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(Warnings)
+include(Sanitizers)
 
 option(CNCFNN_BUILD_TESTS "Build the tests" ON)
 option(CNCFNN_BUILD_BENCHMARKS "Build the benchmarks" ON)

@@ -4,7 +4,8 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake ninja-build pkg-config git
+  build-essential cmake ninja-build pkg-config git ccache
+  clang libclang-rt-14-dev  # libFuzzer and its sanitizer runtimes: fuzz/
   libeigen3-dev
   liblcm-dev liblcm-bin liblcm-java libglib2.0-dev default-jdk-headless libjchart2d-java
   libspdlog-dev libfmt-dev

@@ -8,7 +8,8 @@ cncfnn_add_test(test_spsc_channel SOURCES spsc_channel_test.cpp LIBS cncfnn_daem
 cncfnn_add_test(test_sd_notifier SOURCES sd_notifier_test.cpp LIBS cncfnn_daemon_service)
 cncfnn_add_test(test_rt_allocation
   SOURCES rt_alloc_test.cpp $<TARGET_OBJECTS:cncfnn_alloc_lock_counter>
-  LIBS cncfnn_daemon_rt ${CMAKE_DL_LIBS})
+  LIBS cncfnn_daemon_rt ${CMAKE_DL_LIBS}
+  SKIP_UNDER thread REASON "its pthread lock interposers hide every lock from TSan, which would then report false races")
 set_target_properties(test_rt_allocation PROPERTIES ENABLE_EXPORTS ON)
 cncfnn_add_test(test_daemon_config SOURCES daemon_config_test.cpp LIBS cncfnn_daemon_config)
 target_compile_definitions(test_daemon_config PRIVATE CNCFNN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -18,7 +19,8 @@ target_link_libraries(cncfnn_lcm_dump PRIVATE cncfnn_lcmtypes Threads::Threads)
 cncfnn_set_warnings(cncfnn_lcm_dump)
 cncfnn_add_test(test_daemon_cycle_allocation
   SOURCES daemon_cycle_alloc_test.cpp $<TARGET_OBJECTS:cncfnn_alloc_lock_counter>
-  LIBS cncfnn_daemon_cycle cncfnn_sim ${CMAKE_DL_LIBS})
+  LIBS cncfnn_daemon_cycle cncfnn_sim ${CMAKE_DL_LIBS}
+  SKIP_UNDER thread REASON "its pthread lock interposers hide every lock from TSan, which would then report false races")
 set_target_properties(test_daemon_cycle_allocation PROPERTIES ENABLE_EXPORTS ON)
 target_compile_definitions(test_daemon_cycle_allocation PRIVATE CNCFNN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 cncfnn_add_test(test_daemon_integration SOURCES daemon_integration_test.cpp

@@ -10,6 +10,9 @@
 #include <cstdlib>
 #include <new>
 
+#include "tests/support/sanitizer_allocator.hpp"
+
+#if !CNCFNN_SANITIZER_OWNS_MALLOC
 extern "C" {
 void* __libc_malloc(std::size_t);
 void* __libc_calloc(std::size_t, std::size_t);
@@ -17,6 +20,7 @@ void* __libc_realloc(void*, std::size_t);
 void __libc_free(void*);
 void* __libc_memalign(std::size_t, std::size_t);
 }
+#endif
 
 namespace {
 
@@ -76,8 +80,23 @@ void reset_counts() noexcept {
 }
 }  // namespace cncfnn::test
 
+#if CNCFNN_SANITIZER_OWNS_MALLOC
+// ASan owns malloc and operator new: a replacement here would hand its blocks
+// to glibc's free. Its allocator reports every allocation and free to these
+// hooks instead. (Under TSan the lock interposers below would hide every lock
+// from it; tests/daemon/CMakeLists.txt does not run these tests there.)
+namespace {
+void on_malloc(const volatile void*, std::size_t) { count_alloc(); }
+void on_free(const volatile void* p) {
+  if (p != nullptr) count_alloc();
+}
+[[maybe_unused]] const int g_hooks = __sanitizer_install_malloc_and_free_hooks(on_malloc, on_free);
+}  // namespace
+#endif
+
 extern "C" {
 
+#if !CNCFNN_SANITIZER_OWNS_MALLOC
 void* malloc(std::size_t n) {
   count_alloc();
   return __libc_malloc(n);
@@ -105,6 +124,7 @@ void* aligned_alloc(std::size_t align, std::size_t n) {
   count_alloc();
   return __libc_memalign(align, n);
 }
+#endif
 
 int pthread_mutex_lock(pthread_mutex_t* m) {
   count_lock();
@@ -137,6 +157,7 @@ int pthread_cond_wait(pthread_cond_t* c, pthread_mutex_t* m) {
 
 }  // extern "C"
 
+#if !CNCFNN_SANITIZER_OWNS_MALLOC
 // operator new/delete go through malloc/free above (counted there once).
 void* operator new(std::size_t n) {
   void* p = malloc(n == 0 ? 1 : n);
@@ -160,3 +181,4 @@ void operator delete(void* p, std::align_val_t) noexcept { free(p); }
 void operator delete[](void* p, std::align_val_t) noexcept { free(p); }
 void operator delete(void* p, std::size_t, std::align_val_t) noexcept { free(p); }
 void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { free(p); }
+#endif

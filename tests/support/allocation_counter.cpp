@@ -4,12 +4,16 @@
 #include <cstdlib>
 #include <new>
 
+#include "tests/support/sanitizer_allocator.hpp"
+
+#if !CNCFNN_SANITIZER_OWNS_MALLOC
 extern "C" {
 void* __libc_malloc(std::size_t);
 void* __libc_calloc(std::size_t, std::size_t);
 void* __libc_realloc(void*, std::size_t);
 void __libc_free(void*);
 }
+#endif
 
 namespace {
 std::atomic<bool> g_armed{false};
@@ -19,6 +23,16 @@ inline void note() noexcept {
 }
 }  // namespace
 
+#if CNCFNN_SANITIZER_OWNS_MALLOC
+// ASan and TSan own malloc and operator new: a replacement here would hand
+// their blocks to glibc's free. Their allocator reports every allocation
+// (malloc, calloc, realloc, new, aligned forms) to this hook instead.
+namespace {
+void on_malloc(const volatile void*, std::size_t) { note(); }
+void on_free(const volatile void*) {}
+[[maybe_unused]] const int g_hooks = __sanitizer_install_malloc_and_free_hooks(on_malloc, on_free);
+}  // namespace
+#else
 extern "C" {
 void* malloc(std::size_t n) {
   note();
@@ -45,6 +59,7 @@ void operator delete(void* p) noexcept { __libc_free(p); }
 void operator delete[](void* p) noexcept { __libc_free(p); }
 void operator delete(void* p, std::size_t) noexcept { __libc_free(p); }
 void operator delete[](void* p, std::size_t) noexcept { __libc_free(p); }
+#endif
 
 namespace cncfnn::test {
 
