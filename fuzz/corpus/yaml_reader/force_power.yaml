@@ -1,0 +1,109 @@
+# cncfnn coupled experiment (issue 7): cutting force and spindle power through the
+# feed and spindle-speed overrides. Units in the key names; docs/lin-tsai-liu.md.
+name: "coupled_force_power"
+description: "AISI 1045, 16 mm 4-flute carbide end mill, half immersion down milling (ae 8 mm), S2400 F960; axial depth 6 -> 10 mm; force limit 1700 N, spindle power 2.4 kW (80 % of a 3 kW S1 rating); reference steps force -> 1500 N at 4 s, power -> 2.1 kW at 8 s"
+seed: 7
+time_limit_s: 60
+tool:
+  type: flat_end
+  diameter_mm: 16
+  teeth: 4
+  helix_deg: 30
+  axial_disks: 20
+workpiece:
+  material: "AISI1045"
+  segments:
+    - {start_mm: 0, end_mm: 260, axial_depth_start_mm: 6, axial_depth_end_mm: 6, radial_depth_mm: 8}
+    - {start_mm: 260, end_mm: 400, axial_depth_start_mm: 10, axial_depth_end_mm: 10, radial_depth_mm: 8}
+cutting:
+  spindle_rpm: 2400
+  milling_mode: down
+  programmed_feed_mm_per_min: 960
+  path_start_mm: -12
+  path_end_mm: 392
+dynamometer:
+  sensitivity_x_pc_per_n: -7.5
+  sensitivity_y_pc_per_n: -7.5
+  sensitivity_z_pc_per_n: -3.7
+  range_xy_n: 5000
+  range_z_min_n: -5000
+  range_z_max_n: 10000
+  natural_frequency_hz: 2000
+  damping_ratio: 0.05
+amplifier:
+  scale_xy_n_per_v: 500
+  scale_z_n_per_v: 500
+  output_limit_v: 10
+  lowpass_cutoff_hz: 1000
+  noise_n_rms: 2
+  drift_pc_per_s: 0.03
+adc:
+  range: bipolar_10v
+  scan_rate_hz: 10000
+  channel_x: 0
+  channel_y: 1
+  channel_z: 2
+cnc:
+  pmc_scan_ms: 8
+  drive_dead_time_ms: 20
+  drive_time_constant_ms: 100
+  drive_accel_limit_mm_per_s2: 2000
+  initial_override_pct: 100
+spindle:
+  drive_time_constant_ms: 250
+  accel_limit_rpm_per_s: 1500
+  initial_override_pct: 100
+  load_meter_time_constant_ms: 100
+  load_meter_noise_w_rms: 20
+coupled:
+  loop_period_ms: 1
+  controller_period_ms: 8
+  reference_force_n: 1700
+  reference_power_w: 2400
+  reference_steps:
+    - {t_s: 4, force_n: 1500, power_w: 2400}
+    - {t_s: 8, force_n: 1500, power_w: 2100}
+  reference_time_constant_ms: 300
+  feed_min_pct: 10
+  feed_max_pct: 200
+  spindle_min_pct: 50
+  spindle_max_pct: 160
+  max_step_pct: 10
+  cut_detect_force_n: 200
+  settle_time_s: 2
+  event_window_s: 4
+  settle_band_pct: 5
+  trace_period_ms: 8
+# Two independent PIs, each tuned for its loop alone (SIMC rules, closed-loop
+# time constant 0.5 s, the robust controller's 1 / alpha): docs/lin-tsai-liu.md.
+pi_diagonal:
+  force_kp_pct_per_n: 0.016
+  force_ki_pct_per_n_s: 0.16
+  power_kp_pct_per_kw: 182
+  power_ki_pct_per_kw_s: 606
+pi_crossed:
+  force_kp_pct_per_n: 0.040
+  force_ki_pct_per_n_s: 0.16
+  power_kp_pct_per_kw: 17.7
+  power_ki_pct_per_kw_s: 118
+robust:
+  alpha_per_s: 2
+  rho: 1
+  q: 1
+  term_centres: [0.7, 1.0, 1.3]
+  curvature: 0.05
+  theta_rate: 0.5
+  omega_rate: 1
+  omega_coupling_rate: 1
+  vartheta_rate: 40
+  sigma_theta: 0.002
+  sigma_vartheta: 0.002
+  tanh_width: 0.2
+  dead_zone: 0.002
+  theta_max: 5
+  omega_max: 10
+  vartheta_max: 0.2
+  boundary_layer: 0.05
+  rate_limit_per_s: 1.5
+  windup_tolerance_pct: 1.5
+  adapt_delay_s: 1.5
