@@ -158,10 +158,12 @@ RobustNeuroFuzzyController::RobustNeuroFuzzyController(RobustNfcConfig config)
   a_lr_ = Eigen::VectorXd::Zero(m_);
   last_u_ = Eigen::VectorXd::Zero(m_);
   lu_ = Eigen::PartialPivLU<Eigen::MatrixXd>(m_);
-  llt_ = Eigen::LLT<Eigen::MatrixXd>(m_);
   gram_ = Eigen::MatrixXd::Zero(m_, m_);
   inverse_ = Eigen::MatrixXd::Zero(m_, m_);
   identity_ = Eigen::MatrixXd::Identity(m_, m_);
+  // Sized by a factorisation, not by moving LLT(m_) in: Eigen's sizing
+  // constructor leaves its ComputationInfo unset, and the move read it (UBSan).
+  llt_.compute(identity_);
   rhs_ = Eigen::VectorXd::Zero(m_);
   regressor_ = Eigen::VectorXd::Zero(weights_);
   gradient_ = Eigen::VectorXd::Zero(weights_);
