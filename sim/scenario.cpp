@@ -28,7 +28,9 @@ std::string_view to_string(ControllerKind kind) noexcept {
   return "?";
 }
 
-Scenario default_scenario() {
+Scenario default_scenario() { return default_scenario(load_materials(default_materials_path())); }
+
+Scenario default_scenario(const std::vector<MaterialCoefficients>& materials) {
   Scenario s;
   s.name = "paper-default";
   s.description =
@@ -37,7 +39,7 @@ Scenario default_scenario() {
   s.time_limit_s = 180.0;
   s.machine.axial_disks = 96;
   s.machine.adc.scan_rate_hz = 10000.0;
-  s.machine.material = find_material(load_materials(default_materials_path()), "Ti6Al4V");
+  s.machine.material = find_material(materials, "Ti6Al4V");
   s.machine.geometry =
       CutGeometry({{0.0, 30.0, 2.0, 2.0, 20.0}, {30.0, 60.0, 2.75, 2.75, 20.0}, {60.0, 90.0, 3.5, 3.5, 20.0}});
   s.machine.cnc.path_start_mm = -15.0;
@@ -258,9 +260,13 @@ void cross_checks(ConfigNode root, const Scenario& s) {
 }  // namespace
 
 Scenario parse_scenario(const std::string& text, const std::string& name, const std::string& materials_path) {
-  const std::vector<MaterialCoefficients> materials = load_materials(materials_path);
+  return parse_scenario(text, name, load_materials(materials_path));
+}
+
+Scenario parse_scenario(const std::string& text, const std::string& name,
+                        const std::vector<MaterialCoefficients>& materials) {
   config::YamlReader reader = config::YamlReader::from_string(text, name);
-  Scenario s = default_scenario();
+  Scenario s = default_scenario(materials);
   Loader loader(reader.root(), materials);
   detail::visit_scenario(loader, s);
   finish_derived(s);

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "config/yaml_reader.hpp"
 #include "core/constant_feed_controller.hpp"
@@ -18,6 +19,7 @@
 #include "core/pi_margin_tuning.hpp"
 #include "core/safety_supervisor.hpp"
 #include "sim/machine_model.hpp"
+#include "sim/material.hpp"
 
 namespace cncfnn::sim {
 
@@ -81,6 +83,8 @@ struct Scenario {
 /// The paper's set-up with the Fig. 5 depth steps (scenarios/fig05_*.yaml), used as
 /// the template of the reference scenarios and by `cncfnn-sim default-scenario`.
 [[nodiscard]] Scenario default_scenario();
+/// Same, with its material taken from a table already loaded (no file read).
+[[nodiscard]] Scenario default_scenario(const std::vector<MaterialCoefficients>& materials);
 
 /// Loads a scenario file; throws config::ConfigError with every problem.
 /// The material named in the file is looked up in `materials_path`.
@@ -89,6 +93,9 @@ struct Scenario {
 /// Same from text (`name` stands for the file in messages).
 [[nodiscard]] Scenario parse_scenario(const std::string& text, const std::string& name,
                                       const std::string& materials_path = default_materials_path());
+/// Same with the materials table already loaded: no file is read (many scenarios, fuzzing).
+[[nodiscard]] Scenario parse_scenario(const std::string& text, const std::string& name,
+                                      const std::vector<MaterialCoefficients>& materials);
 
 /// Reads the machine sections (tool, workpiece, cutting, dynamometer, amplifier, adc, cnc;
 /// the same keys as in a scenario file) from `node`, e.g. a daemon config's emulation

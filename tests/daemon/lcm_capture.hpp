@@ -30,10 +30,17 @@ class LcmCapture {
  public:
   explicit LcmCapture(const std::string& url) : lcm_(url) {
     if (!lcm_.good()) return;
-    lcm_.subscribe("CNCFNN_TRACE", &LcmCapture::on_trace, this)->setQueueCapacity(100000);
-    lcm_.subscribe("CNCFNN_STATUS", &LcmCapture::on_status, this)->setQueueCapacity(100000);
-    lcm_.subscribe("CNCFNN_EVENT", &LcmCapture::on_event, this)->setQueueCapacity(10000);
-    lcm_.subscribe("CNCFNN_MODEL", &LcmCapture::on_model, this)->setQueueCapacity(1000);
+    // subscribeFunction, not the member-function subscribe: LCM 1.3.1's
+    // LCMMHSubscription::cb_func trips UBSan's vptr check on every message
+    // (shown with a 20-line program), which the sanitizer build would abort on.
+    lcm_.subscribeFunction("CNCFNN_TRACE", &LcmCapture::on<cncfnn_lcm::trace_t, &LcmCapture::on_trace>, this)
+        ->setQueueCapacity(100000);
+    lcm_.subscribeFunction("CNCFNN_STATUS", &LcmCapture::on<cncfnn_lcm::status_t, &LcmCapture::on_status>, this)
+        ->setQueueCapacity(100000);
+    lcm_.subscribeFunction("CNCFNN_EVENT", &LcmCapture::on<cncfnn_lcm::event_t, &LcmCapture::on_event>, this)
+        ->setQueueCapacity(10000);
+    lcm_.subscribeFunction("CNCFNN_MODEL", &LcmCapture::on<cncfnn_lcm::model_t, &LcmCapture::on_model>, this)
+        ->setQueueCapacity(1000);
     thread_ = std::thread([this] {
       while (!stop_) lcm_.handleTimeout(20);
     });
@@ -74,6 +81,10 @@ class LcmCapture {
   }
 
  private:
+  template <typename Msg, void (LcmCapture::*Handler)(const lcm::ReceiveBuffer*, const std::string&, const Msg*)>
+  static void on(const lcm::ReceiveBuffer* rb, const std::string& channel, const Msg* msg, LcmCapture* self) {
+    (self->*Handler)(rb, channel, msg);
+  }
   static std::int64_t now_ns() {
     const auto now = std::chrono::steady_clock::now().time_since_epoch();
     return std::chrono::duration_cast<std::chrono::nanoseconds>(now).count();

@@ -52,6 +52,13 @@ TEST(Scenario, WrittenFileReadsBackToTheSameScenario) {
   EXPECT_DOUBLE_EQ(s.fnn.period_s, s.control.controller_period_s);
 }
 
+TEST(Scenario, ALoadedMaterialsTableGivesTheSameScenarioWithoutReadingTheFile) {
+  const std::vector<MaterialCoefficients> materials = load_materials(default_materials_path());
+  const std::string yaml = default_yaml();
+  EXPECT_EQ(scenario_to_yaml(parse_scenario(yaml, "s.yaml", materials)), scenario_to_yaml(parse_scenario(yaml, "s.yaml")));
+  EXPECT_EQ(scenario_to_yaml(default_scenario(materials)), scenario_to_yaml(default_scenario()));
+}
+
 TEST(Scenario, UnknownKeyIsRejectedWithItsLine) {
   std::string yaml = default_yaml();
   yaml.replace(yaml.find("  spindle_rpm: 1200"), 0, "  spindel_rpm: 1200\n");
