@@ -10,6 +10,13 @@ if(CNCFNN_SANITIZE)
     message(FATAL_ERROR "CNCFNN_SANITIZE=${CNCFNN_SANITIZE}: thread cannot be combined with address, leak or memory")
   endif()
   add_compile_options(-fsanitize=${CNCFNN_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  if(CNCFNN_SANITIZE MATCHES "thread" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # GCC warns (-Wtsan) that TSan does not model std::atomic_thread_fence, which
+    # moodycamel's SPSC queue (daemon/spsc_channel.hpp) uses; with -Werror that
+    # stopped the build. The warning stays visible; a race TSan then reports in
+    # the queue would be judged against the fences by hand.
+    add_compile_options(-Wno-error=tsan)
+  endif()
   add_link_options(-fsanitize=${CNCFNN_SANITIZE})
 endif()
 
