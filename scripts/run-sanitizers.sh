@@ -3,7 +3,7 @@
 #   1. Debug (_GLIBCXX_ASSERTIONS) + ASan + UBSan, every target but the
 #      benchmarks, running the unit and integration labels;
 #   2. TSan, only the daemon's test targets and the daemon, running the
-#      daemon's tests (its threads, queues and signal handling).
+#      daemon's unit tests (its threads, queues, stop and signal handling).
 # Any sanitizer report aborts the test that raised it. Tests that cannot run
 # under a sanitizer are skipped by CMake (cmake/Sanitizers.cmake) with the reason.
 #   CNCFNN_SANITIZE_STAGES="asan tsan" (default both) picks the stages.
@@ -40,7 +40,10 @@ if [[ " $stages " == *" tsan "* ]]; then
   cmake -S . -B "$b" "${common[@]}" -DCNCFNN_SANITIZE=thread
   # The daemon's tests and what they run (Ninja's per-folder "all"); nothing else.
   cmake --build "$b" -j"$jobs" --target tests/daemon/all
-  # Only the tests registered in tests/daemon/ (the targets built above).
-  ctest --test-dir "$b/tests/daemon" --output-on-failure -j"$jobs"
+  # The unit tests registered in tests/daemon/ (the targets built above): the
+  # loop, queues, notifier, stop, signals and cycle in one process. Not the
+  # integration label: it runs the real daemon against its 1 ms deadlines,
+  # which the TSan build (5-15x slower) cannot keep; those run under ASan.
+  ctest --test-dir "$b/tests/daemon" --output-on-failure -j"$jobs" -L unit
   echo "run-sanitizers: tsan stage done at $((SECONDS - start)) s"
 fi
