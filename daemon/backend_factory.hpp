@@ -30,8 +30,12 @@ struct SocketCanCncConfig {
 struct LinuxCncCncConfig {
   hal::LinuxCncConfig linuxcnc;
 };
+/// `linuxcnc` force: input pins of the same component (one per daemon).
+struct LinuxCncForceConfig {
+  hal::LinuxCncConfig linuxcnc;
+};
 
-using ForceSourceConfig = std::variant<sim::EmulatedForceConfig, SocketCanForceConfig>;
+using ForceSourceConfig = std::variant<sim::EmulatedForceConfig, SocketCanForceConfig, LinuxCncForceConfig>;
 using CncConfig = std::variant<SimFanucConfig, SocketCanCncConfig, LinuxCncCncConfig>;
 
 struct BackendConfig {

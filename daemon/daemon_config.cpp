@@ -53,6 +53,9 @@ void linuxcnc_schema(SchemaVisitor& v, hal::LinuxCncConfig& k) {
   field(v, {"component", "", "HAL component name: pins <component>.adaptive-feed, ... (docs/linuxcnc.md)"}, k.component);
   field(v, {"linear_units", "", "the INI's [TRAJ]LINEAR_UNITS: scales motion.current-vel and feed-upm to mm/min"},
         k.linear_units, {{"mm", hal::linuxcnc::LinearUnits::kMm}, {"inch", hal::linuxcnc::LinearUnits::kInch}});
+  field(v, {"force_seq_timeout_us", "us",
+            "force_source linuxcnc: <component>.force-seq unchanged this long = stale sensor; 0 = not watched"},
+        k.force_seq_timeout_us, 0, hal::kMaxLinuxCncForceSeqTimeoutUs);
 }
 
 std::string faults_yaml(const sim::EmulatedForceConfig& c) {
@@ -124,11 +127,12 @@ void daemon_schema(SchemaVisitor& v, DaemonConfig& c) {
   section(v, "rt", "real-time scheduling (docs/rt-guide.md)", [&] { rt_schema(v, c.rt); });
   section(v, "hal", "", [&] {
     field(v, {"force_source", "", "where the force comes from"}, c.hal.force_source,
-          {{"emulated", ForceBackend::kEmulated}, {"socketcan", ForceBackend::kSocketCan}});
+          {{"emulated", ForceBackend::kEmulated}, {"socketcan", ForceBackend::kSocketCan},
+           {"linuxcnc", ForceBackend::kLinuxCnc}});
     field(v, {"cnc", "", "where the override goes"}, c.hal.cnc,
           {{"sim_fanuc", CncBackend::kSimFanuc}, {"socketcan", CncBackend::kSocketCan}, {"linuxcnc", CncBackend::kLinuxCnc}});
     section(v, "can", "the socketcan backends", [&] { can_schema(v, c.hal.can); });
-    section(v, "linuxcnc", "the linuxcnc CNC backend", [&] { linuxcnc_schema(v, c.hal.linuxcnc); });
+    section(v, "linuxcnc", "the linuxcnc CNC backend and force source", [&] { linuxcnc_schema(v, c.hal.linuxcnc); });
   });
   section(v, "simulation", "the machine behind the emulated and sim_fanuc backends",
           [&] { simulation_schema(v, c.simulation); });

@@ -19,13 +19,13 @@
 
 namespace cncfnn::daemon {
 
-enum class ForceBackend : std::uint8_t { kEmulated, kSocketCan };
+enum class ForceBackend : std::uint8_t { kEmulated, kSocketCan, kLinuxCnc };
 enum class CncBackend : std::uint8_t { kSimFanuc, kSocketCan, kLinuxCnc };
 struct HalConfig {
   ForceBackend force_source = ForceBackend::kEmulated;
   CncBackend cnc = CncBackend::kSimFanuc;
   hal::SocketCanConfig can;  ///< used by the socketcan backends
-  hal::LinuxCncConfig linuxcnc;  ///< used by the linuxcnc CNC backend (docs/linuxcnc.md)
+  hal::LinuxCncConfig linuxcnc;  ///< used by the linuxcnc CNC backend and force source (docs/linuxcnc.md)
 };
 
 /// The embedded machine behind the `emulated` and `sim_fanuc` backends.

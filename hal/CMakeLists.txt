@@ -28,12 +28,13 @@ cncfnn_layer(cncfnn_hal_socketcan hal)
 target_link_libraries(cncfnn_hal_socketcan PUBLIC cncfnn_hal cncfnn_can_protocol)
 cncfnn_set_warnings(cncfnn_hal_socketcan)
 
-# cncfnn_hal_linuxcnc_logic: the `linuxcnc` CNC backend without LinuxCNC's
+# cncfnn_hal_linuxcnc_logic: the `linuxcnc` CNC backend and force source without LinuxCNC's
 # headers (pin mapping, the interface over pin slots): always built, so its
 # unit and allocation tests run anywhere.
 add_library(cncfnn_hal_linuxcnc_logic STATIC
   linuxcnc_cnc_interface.cpp
   linuxcnc_config.cpp
+  linuxcnc_force_source.cpp
   linuxcnc_pin_mapping.cpp
 )
 cncfnn_layer(cncfnn_hal_linuxcnc_logic hal)

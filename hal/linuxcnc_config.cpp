@@ -14,6 +14,10 @@ std::vector<std::string> validate(const LinuxCncConfig& c, const std::string& pr
              std::string::npos) {
     problems.push_back(key + "must contain only letters, digits, '_' and '-' (a HAL component name)");
   }
+  if (c.force_seq_timeout_us < 0 || c.force_seq_timeout_us > kMaxLinuxCncForceSeqTimeoutUs) {
+    problems.push_back(prefix + ".force_seq_timeout_us = " + std::to_string(c.force_seq_timeout_us) + ": must be 0.." +
+                       std::to_string(kMaxLinuxCncForceSeqTimeoutUs) + " us (0: force-seq not watched)");
+  }
   return problems;
 }
 

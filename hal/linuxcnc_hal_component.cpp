@@ -22,6 +22,13 @@ struct HalSlots {
   hal_float_t* spindle_speed;
   hal_s32_t* tool_number;
 };
+struct HalForceSlots {
+  hal_float_t* force_x;
+  hal_float_t* force_y;
+  hal_float_t* force_z;
+  hal_bit_t* force_valid;
+  hal_s32_t* force_seq;
+};
 
 // LinuxCNC's HAL library, opened at start-up only when hal.cnc is linuxcnc:
 // cncfnnd itself does not link it, so it runs (and its package installs)
@@ -88,7 +95,22 @@ HalComponent::~HalComponent() {
 }
 
 Pins HalComponent::create(const char* name) {
-  if (comp_id_ >= 0) throw std::logic_error("linuxcnc: HAL component created twice");
+  if (!groups_.cnc) throw std::logic_error("linuxcnc: HAL component built without the CNC pins");
+  make(name);
+  return cnc_;
+}
+
+ForcePins HalComponent::create_force(const char* name) {
+  if (!groups_.force) throw std::logic_error("linuxcnc: HAL component built without the force pins");
+  make(name);
+  return force_;
+}
+
+void HalComponent::make(const char* name) {
+  if (comp_id_ >= 0) {
+    if (name_ != name) throw std::logic_error("linuxcnc: one HAL component, asked for as '" + name_ + "' and '" + name + "'");
+    return;
+  }
   const HalApi& hal = hal_api();
   const int id = hal.init(name);
   if (id < 0) fail("hal_init", name, id);
@@ -106,12 +128,6 @@ Pins HalComponent::create(const char* name) {
                                          "LinuxCNC first or load cncfnnd after motmod (docs/linuxcnc.md); component '") +
                              name + "' removed");
   }
-  auto* s = static_cast<HalSlots*>(hal.malloc(sizeof(HalSlots)));
-  if (s == nullptr) {
-    hal.exit(comp_id_);
-    comp_id_ = -1;
-    fail("hal_malloc", name, 0);
-  }
   const std::string prefix(name);
   auto check = [&](int rc, const char* pin) {
     if (rc == 0) return;
@@ -119,24 +135,48 @@ Pins HalComponent::create(const char* name) {
     comp_id_ = -1;
     fail("hal_pin_new " + prefix + "." + pin, name, rc);
   };
+  auto alloc = [&](std::size_t size) {
+    void* p = hal.malloc(static_cast<long>(size));
+    if (p == nullptr) {
+      hal.exit(comp_id_);
+      comp_id_ = -1;
+      fail("hal_malloc", name, 0);
+    }
+    return p;
+  };
   auto p = [&](const char* pin) { return prefix + "." + pin; };
-  check(hal.pin_float_new(p("adaptive-feed").c_str(), HAL_OUT, &s->adaptive_feed, id), "adaptive-feed");
-  check(hal.pin_bit_new(p("feed-hold").c_str(), HAL_OUT, &s->feed_hold, id), "feed-hold");
-  check(hal.pin_bit_new(p("adaptive-enable").c_str(), HAL_OUT, &s->adaptive_enable, id), "adaptive-enable");
-  check(hal.pin_bit_new(p("program-running").c_str(), HAL_IN, &s->program_running, id), "program-running");
-  check(hal.pin_float_new(p("feed-override").c_str(), HAL_IN, &s->feed_override, id), "feed-override");
-  check(hal.pin_float_new(p("current-vel").c_str(), HAL_IN, &s->current_vel, id), "current-vel");
-  check(hal.pin_float_new(p("programmed-feed").c_str(), HAL_IN, &s->programmed_feed, id), "programmed-feed");
-  check(hal.pin_float_new(p("spindle-speed").c_str(), HAL_IN, &s->spindle_speed, id), "spindle-speed");
-  check(hal.pin_s32_new(p("tool-number").c_str(), HAL_IN, &s->tool_number, id), "tool-number");
-  // Defaults while unconnected: the programmed feed, LinuxCNC's override at 100 %.
-  *s->adaptive_feed = 1.0;
-  *s->feed_override = 1.0;
-  Pins pins{ref<double>(&s->adaptive_feed),   ref<bool>(&s->feed_hold),        ref<bool>(&s->adaptive_enable),
-            ref<bool>(&s->program_running),   ref<double>(&s->feed_override),  ref<double>(&s->current_vel),
-            ref<double>(&s->programmed_feed), ref<double>(&s->spindle_speed),  ref<std::int32_t>(&s->tool_number)};
+  if (groups_.cnc) {
+    auto* s = static_cast<HalSlots*>(alloc(sizeof(HalSlots)));
+    check(hal.pin_float_new(p("adaptive-feed").c_str(), HAL_OUT, &s->adaptive_feed, id), "adaptive-feed");
+    check(hal.pin_bit_new(p("feed-hold").c_str(), HAL_OUT, &s->feed_hold, id), "feed-hold");
+    check(hal.pin_bit_new(p("adaptive-enable").c_str(), HAL_OUT, &s->adaptive_enable, id), "adaptive-enable");
+    check(hal.pin_bit_new(p("program-running").c_str(), HAL_IN, &s->program_running, id), "program-running");
+    check(hal.pin_float_new(p("feed-override").c_str(), HAL_IN, &s->feed_override, id), "feed-override");
+    check(hal.pin_float_new(p("current-vel").c_str(), HAL_IN, &s->current_vel, id), "current-vel");
+    check(hal.pin_float_new(p("programmed-feed").c_str(), HAL_IN, &s->programmed_feed, id), "programmed-feed");
+    check(hal.pin_float_new(p("spindle-speed").c_str(), HAL_IN, &s->spindle_speed, id), "spindle-speed");
+    check(hal.pin_s32_new(p("tool-number").c_str(), HAL_IN, &s->tool_number, id), "tool-number");
+    // Defaults while unconnected: the programmed feed, LinuxCNC's override at 100 %.
+    *s->adaptive_feed = 1.0;
+    *s->feed_override = 1.0;
+    cnc_ = Pins{ref<double>(&s->adaptive_feed),   ref<bool>(&s->feed_hold),       ref<bool>(&s->adaptive_enable),
+                ref<bool>(&s->program_running),   ref<double>(&s->feed_override), ref<double>(&s->current_vel),
+                ref<double>(&s->programmed_feed), ref<double>(&s->spindle_speed), ref<std::int32_t>(&s->tool_number)};
+  }
+  if (groups_.force) {
+    auto* f = static_cast<HalForceSlots*>(alloc(sizeof(HalForceSlots)));
+    check(hal.pin_float_new(p("force-x").c_str(), HAL_IN, &f->force_x, id), "force-x");
+    check(hal.pin_float_new(p("force-y").c_str(), HAL_IN, &f->force_y, id), "force-y");
+    check(hal.pin_float_new(p("force-z").c_str(), HAL_IN, &f->force_z, id), "force-z");
+    check(hal.pin_bit_new(p("force-valid").c_str(), HAL_IN, &f->force_valid, id), "force-valid");
+    check(hal.pin_s32_new(p("force-seq").c_str(), HAL_IN, &f->force_seq, id), "force-seq");
+    // Unconnected force-valid reads TRUE: the bit is optional (docs/linuxcnc.md).
+    *f->force_valid = true;
+    force_ = ForcePins{ref<double>(&f->force_x), ref<double>(&f->force_y), ref<double>(&f->force_z),
+                       ref<bool>(&f->force_valid), ref<std::int32_t>(&f->force_seq)};
+  }
   check(hal.ready(id), "(hal_ready)");
-  return pins;
+  name_ = name;
 }
 
 }  // namespace cncfnn::hal::linuxcnc

@@ -14,6 +14,13 @@ cncfnn_add_test(test_linuxcnc_cnc_interface
 if(TARGET test_linuxcnc_cnc_interface)
   set_target_properties(test_linuxcnc_cnc_interface PROPERTIES ENABLE_EXPORTS ON)
 endif()
+cncfnn_add_test(test_linuxcnc_force_source
+  SOURCES linuxcnc_force_source_test.cpp $<TARGET_OBJECTS:cncfnn_alloc_lock_counter>
+  LIBS cncfnn_hal_linuxcnc_logic ${CMAKE_DL_LIBS}
+  SKIP_UNDER thread REASON "its pthread lock interposers hide every lock from TSan, which would then report false races")
+if(TARGET test_linuxcnc_force_source)
+  set_target_properties(test_linuxcnc_force_source PROPERTIES ENABLE_EXPORTS ON)
+endif()
 cncfnn_sanitizer_active(linuxcnc_under_asan address)
 if(CNCFNN_HAVE_LINUXCNC AND linuxcnc_under_asan)
   # Open (docs/linuxcnc.md, "Integration test"): in 5 of 15 ASan runs on a
