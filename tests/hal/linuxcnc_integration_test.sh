@@ -19,36 +19,10 @@
 set -euo pipefail
 
 daemon=$(realpath "$1") probe=$(realpath "$2") src=$(realpath "$3")
-t_begin=$(date +%s.%N)
-elapsed() { awk -v a="$1" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }'; }
+. "$src/tests/hal/linuxcnc_test_lib.sh"
+lcnc_prepare "$@"
 
-if ! command -v linuxcnc >/dev/null || ! command -v halcmd >/dev/null; then
-  echo "SKIPPED: LinuxCNC is not installed (apt-get install linuxcnc-uspace linuxcnc-uspace-dev)"
-  exit 77
-fi
-
-# --- as root: re-run this script in a fresh network namespace -------------
-if [ "$(id -u)" -eq 0 ] && [ -z "${CNCFNN_LCNC_IN_NETNS:-}" ]; then
-  user=cncfnn-lcnc-test
-  id "$user" >/dev/null 2>&1 || useradd --system --no-create-home --home-dir /nonexistent --shell /usr/sbin/nologin "$user"
-  exec env CNCFNN_LCNC_IN_NETNS=1 CNCFNN_LCNC_USER="$user" unshare --net -- "$0" "$@"
-fi
-if [ -n "${CNCFNN_LCNC_IN_NETNS:-}" ]; then
-  ip link set lo up
-  ip route replace 239.255.0.0/16 dev lo  # the daemon's LCM (multicast on loopback)
-  # setpriv execs (runuser would fork): a background job's $! is the program itself.
-  user_cmd=(setpriv --reuid="$CNCFNN_LCNC_USER" --regid="$CNCFNN_LCNC_USER" --init-groups --)
-  echo "network namespace of its own: linuxcncrsh (port 5007) reachable only on its loopback"
-else
-  user_cmd=()
-  echo "WARNING: not root: LinuxCNC runs as $(id -un) in the host's network namespace; linuxcncrsh listens on port 5007 on all interfaces while the test runs"
-fi
-
-as_user() { "${user_cmd[@]}" "$@"; }
-
-work=$(mktemp -d /tmp/cncfnn-lcnc-test.XXXXXX)
-chmod 755 "$work"
-cp "$src/tests/hal/linuxcnc/sim.ini" "$src/tests/hal/linuxcnc/sim.tbl" "$src/packaging/linuxcnc/cncfnn.hal" "$work/"
+cp "$src/packaging/linuxcnc/cncfnn.hal" "$work/"
 cat > "$work/cncfnnd.yaml" <<YAML
 rt:
   enabled: false
@@ -65,68 +39,13 @@ state:
   directory: $work/state
 YAML
 mkdir -p "$work/state"
-[ -n "${CNCFNN_LCNC_USER:-}" ] && chown -R "$CNCFNN_LCNC_USER" "$work"
-
-lcnc_pid="" daemon_pid="" sampler_pid=""
-fail() {
-  echo "FAIL: $*"
-  echo "--- linuxcnc log"; tail -30 "$work/linuxcnc.log" 2>/dev/null || true
-  echo "--- cncfnnd log"; tail -30 "$work/cncfnnd.log" 2>/dev/null || true
-  exit 1
-}
-cleanup() {
-  set +e
-  [ -n "$sampler_pid" ] && kill "$sampler_pid" 2>/dev/null
-  [ -n "$daemon_pid" ] && kill "$daemon_pid" 2>/dev/null
-  if [ -n "$lcnc_pid" ] && kill -0 "$lcnc_pid" 2>/dev/null; then
-    # The display (our linuxcncrsh, the one listening on 5007) ending makes
-    # the linuxcnc script shut everything down.
-    exec 3>&- 2>/dev/null
-    rsh_pid=$(ss -Hltnp 'sport = :5007' 2>/dev/null | grep -o 'pid=[0-9]*' | head -1 | cut -d= -f2)
-    [ -n "$rsh_pid" ] && kill "$rsh_pid"
-    for _ in $(seq 1 100); do kill -0 "$lcnc_pid" 2>/dev/null || break; sleep 0.1; done
-    kill "$lcnc_pid" 2>/dev/null
-  fi
-  rm -rf "$work"
-}
-trap cleanup EXIT
-
-getp() { as_user halcmd getp "$1"; }
-# near VALUE EXPECTED TOLERANCE
-near() { awk -v v="$1" -v e="$2" -v t="$3" 'BEGIN { exit !(v == v + 0 && (v - e) <= t && (e - v) <= t) }'; }
-# wait_for SECONDS COMMAND...: polls every 0.1 s
-wait_for() {
-  local n=$(( $1 * 10 )); shift
-  for _ in $(seq 1 "$n"); do "$@" >/dev/null 2>&1 && return 0; sleep 0.1; done
-  return 1
-}
-rsh() {  # one linuxcncrsh request (echo on: the reply starts with the request); a NAK fails
-  printf '%s\r\n' "$*" >&3
-  local reply="" line t=5
-  while IFS= read -r -t "$t" line <&3; do reply+="${line%$'\r'} | "; t=0.2; done
-  echo "rsh: $* -> ${reply% | }"
-  case "$reply" in *NAK*) fail "linuxcncrsh refused '$*': $reply" ;; esac
-}
 
 # --- 1. LinuxCNC up --------------------------------------------------------
-t0=$(date +%s.%N)
-(cd "$work" && exec "${user_cmd[@]}" env HOME="$work" linuxcnc "$work/sim.ini" > "$work/linuxcnc.log" 2>&1) &
-lcnc_pid=$!
-listening() { exec 9<>/dev/tcp/127.0.0.1/5007 && exec 9>&-; }
-wait_for 60 listening || fail "linuxcncrsh did not listen on 127.0.0.1:5007 within 60 s"
-wait_for 10 getp motion.adaptive-feed || fail "motion.adaptive-feed not in HAL"
-echo "LinuxCNC start-up (to linuxcncrsh listening): $(elapsed "$t0") s"
-
-exec 3<>/dev/tcp/127.0.0.1/5007
-rsh hello EMC cncfnn-test 1.0
-rsh set enable EMCTOO
-rsh set estop off
-rsh set machine on
+lcnc_start "$src"
 rsh set mode mdi
 rsh set mdi M52 P1
 rsh set mdi M53 P1
 rsh set mdi G1 X400 F600
-pin_near() { near "$(getp "$1")" "$2" "$3"; }  # pin_near PIN EXPECTED TOLERANCE
 wait_for 5 pin_near motion.current-vel 10 0.05 || true
 v0=$(getp motion.current-vel)
 echo "M52 P1, G1 F600, adaptive-feed 1: motion.current-vel = $v0 mm/s"
@@ -157,12 +76,14 @@ as_user halcmd unlinkp motion.adaptive-feed >/dev/null
 t_d=$(date +%s.%N)
 (cd "$work" && exec "${user_cmd[@]}" "$daemon" --config "$work/cncfnnd.yaml" > "$work/cncfnnd.log" 2>&1) &
 daemon_pid=$!
+lcnc_own "$daemon_pid"
 wait_for 20 getp cncfnn.adaptive-enable || fail "the daemon's component 'cncfnn' did not appear within 20 s"
 kill -0 "$daemon_pid" 2>/dev/null || fail "cncfnnd exited"
 as_user halcmd -f "$work/cncfnn.hal" || fail "halcmd -f cncfnn.hal failed"
 echo "cncfnnd component ready and wired: $(elapsed "$t_d") s after its start"
 ( while :; do getp motion.adaptive-feed; sleep 0.05; done > "$work/samples.txt" 2>/dev/null ) &
 sampler_pid=$!
+lcnc_own "$sampler_pid"
 wait_for 5 pin_near motion.adaptive-feed 0.5 0.001 || fail "motion.adaptive-feed = $(getp motion.adaptive-feed), expected 0.5 (the daemon's 50 %)"
 wait_for 5 pin_near motion.current-vel 5 0.05 || fail "motion.current-vel = $(getp motion.current-vel) at 50 %, expected 5 mm/s"
 echo "daemon at 50 %: motion.adaptive-feed = $(getp motion.adaptive-feed), motion.current-vel = $(getp motion.current-vel) mm/s (was $v0), cncfnn.adaptive-enable = $(getp cncfnn.adaptive-enable)"
@@ -178,8 +99,8 @@ rsh set feed_override 100
 kill -TERM "$daemon_pid"
 for _ in $(seq 1 100); do kill -0 "$daemon_pid" 2>/dev/null || break; sleep 0.1; done
 kill -0 "$daemon_pid" 2>/dev/null && fail "cncfnnd still running 10 s after SIGTERM"
-daemon_pid=""
-kill "$sampler_pid"; wait "$sampler_pid" 2>/dev/null || true; sampler_pid=""
+lcnc_forget "$daemon_pid"
+kill "$sampler_pid"; wait "$sampler_pid" 2>/dev/null || true; lcnc_forget "$sampler_pid"
 grep -q "safe state" "$work/cncfnnd.log" || fail "the daemon did not report the safe state"
 echo "after SIGTERM: motion.feed-hold = $(getp motion.feed-hold), motion.current-vel = $(getp motion.current-vel)"
 [ "$(getp motion.feed-hold)" = TRUE ] || fail "motion.feed-hold is not set after the daemon's safe stop"
@@ -190,4 +111,4 @@ bad=$(awk '!($1 == $1 + 0 && $1 >= 0 && $1 <= 1)' "$work/samples.txt" | head -3)
 [ "$n" -gt 10 ] || fail "only $n samples of motion.adaptive-feed"
 [ -z "$bad" ] || fail "motion.adaptive-feed outside [0, 1]: $bad"
 echo "motion.adaptive-feed sampled $n times while the daemon ran: all in [0, 1]"
-echo "PASS in $(elapsed "$t_begin") s"
+echo "PASS in $(elapsed "$lcnc_t_begin") s"
