@@ -28,23 +28,42 @@ if(CNCFNN_HAVE_LINUXCNC AND linuxcnc_under_asan)
   # 5 s or more just after entering control mode (cause not found; Release:
   # every run passed), so its safe stop never ran.
   set(reason "the loop of the ASan daemon stalled for seconds in 5 of 15 runs on a loaded host, see docs/linuxcnc.md")
-  add_test(NAME linuxcnc_integration.skipped_under_address
-           COMMAND sh -c "echo 'skipped under address sanitizer: ${reason}'; exit 77")
-  set_tests_properties(linuxcnc_integration.skipped_under_address PROPERTIES LABELS "integration;linuxcnc"
-                       SKIP_RETURN_CODE 77)
+  foreach(t linuxcnc_integration linuxcnc_closed_loop)
+    add_test(NAME ${t}.skipped_under_address
+             COMMAND sh -c "echo 'skipped under address sanitizer: ${reason}'; exit 77")
+    set_tests_properties(${t}.skipped_under_address PROPERTIES LABELS "integration;linuxcnc" SKIP_RETURN_CODE 77)
+  endforeach()
 elseif(CNCFNN_HAVE_LINUXCNC)
   add_executable(linuxcnc_pin_probe linuxcnc_pin_probe.cpp)
   target_link_libraries(linuxcnc_pin_probe PRIVATE cncfnn_hal_linuxcnc)
   cncfnn_layer(linuxcnc_pin_probe tests)
   cncfnn_set_warnings(linuxcnc_pin_probe)
+  # The plant of the closed-loop test: the project's force model as a HAL
+  # component (links LinuxCNC's HAL library directly: a test tool, not cncfnnd).
+  find_library(LINUXCNC_HAL_LIBRARY linuxcnchal)
+  add_executable(linuxcnc_force_plant linuxcnc_force_plant.cpp)
+  target_include_directories(linuxcnc_force_plant SYSTEM PRIVATE ${LINUXCNC_INCLUDE_DIR})
+  target_compile_definitions(linuxcnc_force_plant PRIVATE ULAPI)
+  target_link_libraries(linuxcnc_force_plant PRIVATE cncfnn_sim ${LINUXCNC_HAL_LIBRARY})
+  cncfnn_layer(linuxcnc_force_plant tests)
+  cncfnn_set_warnings(linuxcnc_force_plant)
   # RESOURCE_LOCK: LinuxCNC's HAL shared memory has fixed keys (one instance per host).
   add_test(NAME linuxcnc_integration
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/linuxcnc_integration_test.sh
                    $<TARGET_FILE:cncfnnd> $<TARGET_FILE:linuxcnc_pin_probe> ${PROJECT_SOURCE_DIR})
   set_tests_properties(linuxcnc_integration PROPERTIES LABELS "integration;linuxcnc" SKIP_RETURN_CODE 77
                        TIMEOUT 180 RESOURCE_LOCK linuxcnc)
+  # Closed loop: a G-code slot program, the force model fed with LinuxCNC's
+  # own motion, the daemon on force-x/y/z and motion.adaptive-feed (docs/linuxcnc.md).
+  add_test(NAME linuxcnc_closed_loop
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/linuxcnc_closed_loop_test.sh
+                   $<TARGET_FILE:cncfnnd> $<TARGET_FILE:linuxcnc_force_plant> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(linuxcnc_closed_loop PROPERTIES LABELS "integration;linuxcnc" SKIP_RETURN_CODE 77
+                       TIMEOUT 180 RESOURCE_LOCK linuxcnc)
 else()
-  add_test(NAME linuxcnc_integration
-           COMMAND sh -c "echo 'SKIPPED: LinuxCNC is not installed (built without linuxcnc-uspace-dev: apt-get install linuxcnc-uspace linuxcnc-uspace-dev, then re-run cmake)'; exit 77")
-  set_tests_properties(linuxcnc_integration PROPERTIES LABELS "integration;linuxcnc" SKIP_RETURN_CODE 77)
+  foreach(t linuxcnc_integration linuxcnc_closed_loop)
+    add_test(NAME ${t}
+             COMMAND sh -c "echo 'SKIPPED: LinuxCNC is not installed (built without linuxcnc-uspace-dev: apt-get install linuxcnc-uspace linuxcnc-uspace-dev, then re-run cmake)'; exit 77")
+    set_tests_properties(${t} PROPERTIES LABELS "integration;linuxcnc" SKIP_RETURN_CODE 77)
+  endforeach()
 endif()

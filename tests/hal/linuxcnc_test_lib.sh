@@ -70,6 +70,8 @@ lcnc_cleanup() {
     for _ in $(seq 1 100); do kill -0 "$lcnc_pid" 2>/dev/null || break; sleep 0.1; done
     kill "$lcnc_pid" 2>/dev/null
   fi
+  # CNCFNN_LCNC_KEEP=DIR: keep the run's files (logs, traces) for a look.
+  [ -n "${CNCFNN_LCNC_KEEP:-}" ] && mkdir -p "$CNCFNN_LCNC_KEEP" && cp -r "$work"/. "$CNCFNN_LCNC_KEEP"/
   rm -rf "$work"
 }
 
