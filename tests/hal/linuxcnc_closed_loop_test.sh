@@ -28,12 +28,13 @@ lcnc_prepare "$@"
 ref=750 band_pct=5
 f_const=140 f_adaptive=300
 # The stock: START:END:TOP (mm); the tip runs at Z 0 (slot.ngc's comment).
-stock=(10:22:2.0 22:34:3.5 34:48:2.0)
+stock=(10:24:2.0 24:36:3.5 36:50:2.0)
 # Depth changes as the cutter's leading edge meets them (axis + local
 # radius of the 20 mm ball at the deeper depth: 6.0 mm at 2.0, 7.6 at 3.5):
-# entry at axis 10 - 6.0, step up at 22 - 7.6, step down at 34 - 7.6.
-arrivals=(4.0 14.4 26.4)
-override_x=40  # LinuxCNC's override goes to 50 % here, for 1.5 s; the band is judged before it
+# entry at axis 10 - 6.0, step up at 24 - 7.6, step down at 36 - 7.6.
+arrivals=(4.0 16.4 28.4)
+# LinuxCNC's own override is 50 % from X 42 to 46 (the band is judged before it).
+override_x=42 override_end_x=46
 
 cp "$src/packaging/linuxcnc/cncfnn.hal" "$src/packaging/linuxcnc/cncfnn_force.hal" "$work/"
 for run in const:$f_const:0 adaptive:$f_adaptive:1; do
@@ -132,9 +133,12 @@ t0=$(date +%s.%N)
 rsh set run
 wait_for 5 pin_is halui.program.is-running TRUE || fail "program adaptive did not start"
 x_past() { awk -v x="$(getp joint.0.pos-fb)" -v l="$1" 'BEGIN { exit !(x >= l) }'; }
+x_below() { awk -v x="$(getp joint.0.pos-fb)" -v l="$1" 'BEGIN { exit !(x < l) }'; }
+# The previous program ended at X 50: first back to the start, then the pass.
+wait_for 20 x_below 10 || fail "X did not go back to the start of the pass"
 wait_for 60 x_past "$override_x" || fail "X did not reach $override_x"
 rsh set feed_override 50
-sleep 1.5
+wait_for 60 x_past "$override_end_x" || fail "X did not reach $override_end_x at LinuxCNC's override 50 %"
 rsh set feed_override 100
 wait_for 60 pin_is halui.program.is-idle TRUE || fail "program adaptive did not end within 60 s"
 echo "program adaptive: $(elapsed "$t0") s wall"
@@ -169,11 +173,12 @@ awk -v a="$t_adaptive" -v c="$t_const" 'BEGIN { exit !(a > 0 && a < c) }' ||
   fail "the adaptive run ($t_adaptive s) was not faster than the constant feed ($t_const s)"
 # The constant feed is the one that holds the reference on the deepest step:
 # its largest tooth peak there (whole cutter on the step).
-peak_const=$(awk '$3 < 0.01 && $2 >= 22 && $2 < 26.4 && $9 > p { p = $9 } END { printf "%.0f", p }' "$const_log")
+peak_const=$(awk '$3 < 0.01 && $2 >= 24 && $2 < 28.4 && $9 > p { p = $9 } END { printf "%.0f", p }' "$const_log")
 echo "constant feed, deepest step: largest tooth peak $peak_const N (reference $ref N)"
 # adaptive-feed, every 1 ms while the daemon ran
 af_min=$(awk 'NR == 1 || $6 < m { m = $6 } END { print m }' "$adaptive_log")
-echo "motion.adaptive-feed: smallest of the plant's 1 ms samples $af_min"
+af_min_cut=$(awk '$9 > 20 && (m == "" || $6 < m) { m = $6 } END { print m }' "$adaptive_log")
+echo "motion.adaptive-feed: smallest of the plant's 1 ms samples $af_min (0 before the daemon is wired and after its stop ramp), in cut $af_min_cut"
 awk -v m="$af_min" 'BEGIN { exit !(m >= 0) }' || fail "motion.adaptive-feed went below 0: $af_min"
 # Settling (docs/simulation.md): from a change's arrival until the tooth-peak
 # force stays within +-band_pct of the reference up to the next change (the
@@ -207,10 +212,10 @@ awk -v ref="$ref" -v band="$band_pct" -v arr="${arrivals[*]} $override_x" -v max
 t_fo=($(awk '$8 > 0.25 && $8 < 0.75 { if (a == "") a = $1; b = $1 } END { print a, b }' "$adaptive_log"))
 [ "${#t_fo[@]}" -eq 2 ] || fail "no samples at LinuxCNC's override 50 %"
 awk -v f="$f_adaptive" -v t_on="${t_fo[0]}" -v t_off="${t_fo[1]}" '
-  $1 >= t_on + 0.2 && $1 <= t_off - 0.2 {
+  $1 >= t_on + 0.2 && $1 <= t_off - 0.2 && $3 > -0.01 && $3 < 0.01 && $2 < 51 {  # in the G1 pass, before its end
     r = $5 / (f / 60 * $7 * $8); n++; if (min == "" || r < min) min = r; if (r > max) max = r; v += $5; a += $7 }
   $1 < t_on && $1 >= t_on - 0.5 && $3 < 0.01 { v1 += $5; a1 += $7; n1++ }
-  END { if (n == 0) { print "no samples at 50 % override"; exit 1 }
+  END { if (n < 15) { print "only " n " samples at 50 % override"; exit 1 }
         if (n1 > 0) printf "override 100 %%, the 0.5 s before: mean path speed %.3f mm/s at mean adaptive-feed %.3f\n", v1 / n1, a1 / n1
         printf "override 50 %%: %d teeth, mean path speed %.3f mm/s at mean adaptive-feed %.3f; speed / (F x adaptive-feed x override) %.3f..%.3f\n", n, v / n, a / n, min, max
         exit !(min > 0.95 && max < 1.05) }' "$adaptive_log" ||

@@ -11,7 +11,9 @@
 #      motion.adaptive-feed = 0.5 and motion.current-vel halves; LinuxCNC's
 #      own feed override (50 %) still multiplies; the pin is never < 0;
 #   4. SIGTERM: the daemon's safe stop leaves motion.feed-hold set and the
-#      machine standing.
+#      machine standing;
+#   5. force_source: linuxcnc alone (cnc: sim_fanuc): a component with just
+#      the force pins, a clean start and stop.
 # LinuxCNC refuses to run as root: as root the test runs it as a system user
 # it creates (cncfnn-lcnc-test), inside a network namespace of its own, so
 # linuxcncrsh's port 5007 (it listens on all interfaces) is reachable only on
@@ -111,4 +113,33 @@ bad=$(awk '!($1 == $1 + 0 && $1 >= 0 && $1 <= 1)' "$work/samples.txt" | head -3)
 [ "$n" -gt 10 ] || fail "only $n samples of motion.adaptive-feed"
 [ -z "$bad" ] || fail "motion.adaptive-feed outside [0, 1]: $bad"
 echo "motion.adaptive-feed sampled $n times while the daemon ran: all in [0, 1]"
+
+# --- 5. the force source alone: force pins on a component without CNC pins ----
+cat > "$work/force_only.yaml" <<YAML
+rt:
+  enabled: false
+hal:
+  force_source: linuxcnc
+  cnc: sim_fanuc
+  linuxcnc:
+    component: cncfnnf
+state:
+  directory: $work/state
+YAML
+lcnc_chown_work
+(cd "$work" && exec "${user_cmd[@]}" "$daemon" --config "$work/force_only.yaml" > "$work/force_only.log" 2>&1) &
+daemon_pid=$!
+lcnc_own "$daemon_pid"
+wait_for 20 getp cncfnnf.force-x || fail "the force-only component 'cncfnnf' did not appear within 20 s"
+pins=$(as_user halcmd -s show pin cncfnnf | awk 'NF { print $NF }' | sort | tr '\n' ' ')
+echo "force source alone: pins $pins"
+[ "$pins" = "cncfnnf.force-seq cncfnnf.force-valid cncfnnf.force-x cncfnnf.force-y cncfnnf.force-z " ] ||
+  fail "the force-only component has pins '$pins'"
+grep -q "force_source=linuxcnc cnc=sim_fanuc" "$work/force_only.log" || fail "the daemon did not report force_source=linuxcnc"
+kill -TERM "$daemon_pid"
+for _ in $(seq 1 100); do kill -0 "$daemon_pid" 2>/dev/null || break; sleep 0.1; done
+kill -0 "$daemon_pid" 2>/dev/null && fail "the force-only cncfnnd still running 10 s after SIGTERM"
+rc=0; wait "$daemon_pid" 2>/dev/null || rc=$?
+lcnc_forget "$daemon_pid"
+[ "$rc" -eq 0 ] || fail "the force-only cncfnnd exited with $rc"
 echo "PASS in $(elapsed "$lcnc_t_begin") s"
