@@ -22,8 +22,10 @@ core::ForceConditionerConfig conditioner_config(const ControlCycleConfig& c) {
   f.mode = c.conditioning.mode;
   f.tooth_period_s = tooth_period_s(c.conditioning);
   f.lowpass_cutoff_hz = c.conditioning.lowpass_cutoff_hz;
-  // A tooth period never holds more samples than its loop periods can deliver.
-  const double loops_per_tooth = f.tooth_period_s / (static_cast<double>(c.loop_period_us) * 1e-6);
+  // A tooth period never holds more samples than its loop periods can deliver;
+  // sized for a one-tooth cutter, the longest period a tool change may bring.
+  const double longest_s = core::ForceConditioner::tooth_period_s(c.conditioning.spindle_rpm, 1);
+  const double loops_per_tooth = longest_s / (static_cast<double>(c.loop_period_us) * 1e-6);
   f.max_window_samples =
       static_cast<int>(std::ceil(loops_per_tooth + 1.0)) * static_cast<int>(hal::kMaxForceSamplesPerBlock) + 8;
   return f;
@@ -49,7 +51,8 @@ ControlCycle::ControlCycle(const ControlCycleConfig& config, core::FeedControlle
       sample_gap_ns_(std::max<std::int64_t>(static_cast<std::int64_t>(config.supervisor.stale_timeout_s * 1e9),
                                             config.loop_period_us * 1000)),
       controller_period_s_(static_cast<double>(config.controller.period_us) * 1e-6),
-      reference_n_(config.controller.reference_n) {}
+      reference_n_(config.controller.reference_n),
+      teeth_(config.conditioning.teeth) {}
 
 ControlCycle::BlockStats ControlCycle::condition(const hal::ForceBlock& block) noexcept {
   BlockStats st;
@@ -283,8 +286,29 @@ bool ControlCycle::apply(const OperatorRequest& request) noexcept {
       if (!std::isfinite(request.value) || !reference_range(config_).contains(request.value)) return false;
       reference_n_ = request.value;
       return true;
+    case OperatorRequestKind::kTool:
+      return apply_tool(request.tool);
   }
   return false;
+}
+
+bool ControlCycle::apply_tool(const ToolSettings& t) noexcept {
+  const bool valid = std::isfinite(t.reference_n) && reference_range(config_).contains(t.reference_n) &&
+                     t.teeth >= 1 && t.teeth <= kMaxToolTeeth;
+  if (!valid) return false;
+  ConditioningSettings c = config_.conditioning;
+  c.teeth = t.teeth;
+  const double period_s = tooth_period_s(c);
+  // The supervisor checks the range against the configured one; the rest cannot fail now.
+  if (!supervisor_.set_override_range(t.override_min_pct, t.override_max_pct)) return false;
+  if (t.teeth != teeth_) {
+    (void)conditioner_.set_tooth_period_s(period_s);
+    tooth_peaks_.set_period_s(period_s);
+    tooth_done_ = false;
+    teeth_ = t.teeth;
+  }
+  reference_n_ = t.reference_n;
+  return true;
 }
 
 }  // namespace cncfnn::control

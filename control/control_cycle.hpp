@@ -77,7 +77,9 @@ class ControlCycle {
   /// is a fault the next step's supervisor sees.
   void note_write(hal::Status status) noexcept;
   /// An operator's request, applied from the next step on; false (nothing
-  /// changed) for a reference outside reference_range() or not finite.
+  /// changed) for a reference outside reference_range() or not finite, and
+  /// for a tool whose FMIN..FMAX is not within the configured one or whose
+  /// teeth are outside 1..kMaxToolTeeth (a tool is applied whole or not at all).
   /// Disabled, the controller does not step (no learning) and the request
   /// ramps from the override in force to 100 % at the rise slew limit
   /// (bumpless, no feed hold); the supervisor keeps every protection
@@ -85,6 +87,8 @@ class ControlCycle {
   bool apply(const OperatorRequest& request) noexcept;
   [[nodiscard]] bool adaptive() const noexcept { return adaptive_; }
   [[nodiscard]] double reference_n() const noexcept { return reference_n_; }
+  /// The cutter's teeth the conditioning runs with (the config's, or the tool's).
+  [[nodiscard]] int teeth() const noexcept { return teeth_; }
 
   [[nodiscard]] const core::SafetySupervisor& supervisor() const noexcept { return supervisor_; }
   [[nodiscard]] const CycleCounters& counters() const noexcept { return counters_; }
@@ -101,6 +105,7 @@ class ControlCycle {
   hal::OverrideCommand pass_through(const core::SupervisorCommand& cmd) const noexcept;
   bool shutdown_step(hal::OverrideCommand& out, const core::SupervisorCommand& cmd, const hal::CncState& cnc,
                      double dt_s, bool hard_stop) noexcept;
+  bool apply_tool(const ToolSettings& tool) noexcept;
   void maybe_checkpoint(const core::SupervisorCommand& cmd, double dt_s) noexcept;
   CycleRecord record(const CycleInput& in, const core::SupervisorInput& sin, const core::SupervisorAssessment& a,
                      const core::SupervisorCommand& cmd, const hal::OverrideCommand& out) const noexcept;
@@ -128,6 +133,7 @@ class ControlCycle {
   bool disabled_ramping_ = false;
   double disabled_request_pct_ = 100.0;  // off: the request, ramping to 100 %
   double reference_n_;
+  int teeth_;
   // Safe stop.
   bool stopping_ = false;
   double stop_override_pct_ = 0.0;

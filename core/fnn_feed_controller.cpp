@@ -272,6 +272,33 @@ FnnModel FnnFeedController::model() const {
   return m;
 }
 
+namespace {
+bool same_size(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) noexcept {
+  return a.rows() == b.rows() && a.cols() == b.cols();
+}
+bool same_size(const Eigen::VectorXd& a, const Eigen::VectorXd& b) noexcept { return a.size() == b.size(); }
+}  // namespace
+
+bool FnnFeedController::adopt_model(const FnnParams& params, const Eigen::MatrixXd& we_initial,
+                                    const LearnerState& learner, const Eigen::MatrixXd& covariance) noexcept {
+  const FnnParams& live = network_.params();
+  const bool fits = same_size(params.wa, live.wa) && same_size(params.centre, live.centre) &&
+                    same_size(params.sigma, live.sigma) && same_size(params.we, live.we) &&
+                    same_size(params.wf, live.wf) && same_size(params.w23, live.w23) &&
+                    same_size(params.fnn5_anchor, live.fnn5_anchor) && same_size(we_initial, we_initial_) &&
+                    covariance.rows() == learner_.rls(0).size() && covariance.cols() == learner_.rls(0).size();
+  if (!fits) return false;
+  network_.mutable_params() = params;  // every member at once; equal sizes: no allocation
+  we_initial_ = we_initial;
+  learner_.reset();
+  learner_.set_state(learner);
+  (void)learner_.mutable_rls(0).assign_covariance(covariance);
+  good_params_ = params;
+  have_last_force_ = false;
+  history_count_ = 0;
+  return true;
+}
+
 void FnnFeedController::checkpoint() noexcept {
   // Every member at once, so no parameter can be left out (FNN5: w23 and the
   // eq. 22 anchors, so a restore is the checkpointed network bit for bit).

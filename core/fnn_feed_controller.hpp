@@ -142,6 +142,18 @@ class FnnFeedController final : public FeedController {
   /// Snapshot of the current model (allocates: not for the real-time path).
   [[nodiscard]] FnnModel model() const;
 
+  /// A tool change on the real-time path: another model of this controller's
+  /// shape (checked before, e.g. by load_warm_start; anchors located) becomes
+  /// the live one and its checkpoint. Equal sizes are copied without
+  /// allocating; any size that differs returns false and changes nothing.
+  /// The loop state stays (the command the next step builds on), so the
+  /// override does not step; the learning history restarts, as it does
+  /// after restore_checkpoint(), because it was credited to the old rules.
+  bool adopt_model(const FnnParams& params, const Eigen::MatrixXd& we_initial, const LearnerState& learner,
+                   const Eigen::MatrixXd& covariance) noexcept;
+  /// The consequents before any learning, of the live model.
+  [[nodiscard]] const Eigen::MatrixXd& we_initial() const noexcept { return we_initial_; }
+
   /// Remember the current parameters as the last good model (no allocation).
   void checkpoint() noexcept;
   /// Back to the last checkpoint, learner restarted in EBP (no allocation).

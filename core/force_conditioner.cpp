@@ -27,6 +27,13 @@ double ForceConditioner::tooth_period_s(double spindle_rpm, int teeth) noexcept 
   return 60.0 / (spindle_rpm * teeth);
 }
 
+bool ForceConditioner::set_tooth_period_s(double tooth_period_s) noexcept {
+  if (!(tooth_period_s > 0.0) || !std::isfinite(tooth_period_s)) return false;
+  config_.tooth_period_s = tooth_period_s;
+  reset();
+  return true;
+}
+
 void ForceConditioner::reset() noexcept {
   value_n_ = 0.0;
   t_s_ = 0.0;

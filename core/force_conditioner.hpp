@@ -46,6 +46,10 @@ class ForceConditioner {
 
   /// Forget everything (new cut, after a fault).
   void reset() noexcept;
+  /// Another cutter (a tool change): the new tooth period, window forgotten.
+  /// The capacity stays: the caller sizes it for the longest period it allows.
+  /// False (nothing changed) for a period that is not finite and > 0.
+  bool set_tooth_period_s(double tooth_period_s) noexcept;
   /// One sample, taken dt_s after the previous one.
   void add(double fx_n, double fy_n, double dt_s) noexcept;
 

@@ -51,6 +51,12 @@ void RecursiveLeastSquares::set_covariance(const Eigen::MatrixXd& q) {
   q_ = q;
 }
 
+bool RecursiveLeastSquares::assign_covariance(const Eigen::MatrixXd& q) noexcept {
+  if (q.rows() != q_.rows() || q.cols() != q_.cols()) return false;
+  q_ = q;  // equal sizes: Eigen copies into the existing storage
+  return true;
+}
+
 void RecursiveLeastSquares::copy_covariance(Eigen::MatrixXd& out) const noexcept {
   out.triangularView<Eigen::Lower>() = q_;
   out.triangularView<Eigen::StrictlyUpper>() = q_.transpose();

@@ -51,6 +51,10 @@ class RecursiveLeastSquares {
   /// For loading a saved state. Throws std::invalid_argument on a size mismatch
   /// or a non-finite / asymmetric matrix.
   void set_covariance(const Eigen::MatrixXd& q);
+  /// The real-time path's load (a tool change): copies `q`, already checked
+  /// as set_covariance() would (finite, symmetric), without allocating.
+  /// False, nothing changed, on a size mismatch (the one check it can afford).
+  bool assign_covariance(const Eigen::MatrixXd& q) noexcept;
   [[nodiscard]] double initial_covariance() const noexcept { return q0_; }
 
   /// True if update() runs the AVX2+FMA loops (core/rls_avx2.hpp); chosen at

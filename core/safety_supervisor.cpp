@@ -90,6 +90,16 @@ SafetySupervisor::SafetySupervisor(const SafetySupervisorConfig& cfg) : cfg_(cfg
   reset();
 }
 
+bool SafetySupervisor::set_override_range(double min_pct, double max_pct) noexcept {
+  if (!std::isfinite(min_pct) || !std::isfinite(max_pct) || min_pct < cfg_.override_min_pct ||
+      max_pct > cfg_.override_max_pct || min_pct > max_pct) {
+    return false;
+  }
+  limits_.min_pct = min_pct;
+  limits_.max_pct = max_pct;
+  return true;
+}
+
 void SafetySupervisor::reset() noexcept {
   in_ = SupervisorInput{};
   assessment_ = SupervisorAssessment{};

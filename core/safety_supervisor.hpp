@@ -170,6 +170,15 @@ class SafetySupervisor {
   /// `ctrl` is ignored unless assess() said run_controller.
   [[nodiscard]] SupervisorCommand command(const FeedControlOutput& ctrl) noexcept;
 
+  /// A tool's own FMIN..FMAX (a tool change): the range the controller's
+  /// request is clamped to from the next command on. It may only narrow the
+  /// configured one (override_min_pct..override_max_pct); false (nothing
+  /// changed) otherwise. Overload, faults and feed hold keep the configured
+  /// FMIN, the lower and so safer floor.
+  bool set_override_range(double min_pct, double max_pct) noexcept;
+  [[nodiscard]] double override_min_pct() const noexcept { return limits_.min_pct; }
+  [[nodiscard]] double override_max_pct() const noexcept { return limits_.max_pct; }
+
   /// Events seen since construction, per flag bit.
   [[nodiscard]] std::uint64_t event_count(std::uint32_t flag) const noexcept;
   [[nodiscard]] const SafetySupervisorConfig& config() const noexcept { return cfg_; }

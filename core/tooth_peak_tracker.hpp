@@ -26,6 +26,12 @@ class ToothPeakTracker {
     return true;
   }
   [[nodiscard]] double peak_n() const noexcept { return peak_n_; }
+  /// Another cutter (a tool change): the new period from the next sample on,
+  /// the tooth in progress dropped.
+  void set_period_s(double tooth_period_s) noexcept {
+    period_s_ = tooth_period_s;
+    restart();
+  }
   /// A gap in the samples (lost samples, a stall): the peak of the tooth
   /// spanning it is unknown, so that tooth is dropped, never reported (its
   /// low partial peak would read as a collapse); the next add() starts a new one.

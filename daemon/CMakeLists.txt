@@ -91,6 +91,7 @@ add_library(cncfnn_daemon STATIC
   signal_policy.cpp
   start_plan.cpp
   state_directory.cpp
+  tool_models.cpp
 )
 cncfnn_layer(cncfnn_daemon daemon)
 target_link_libraries(cncfnn_daemon PUBLIC cncfnn_daemon_cycle cncfnn_daemon_service cncfnn_model_store cncfnn_sim cncfnn_daemon_backends)

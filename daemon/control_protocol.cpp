@@ -91,11 +91,13 @@ std::string status_json(const TelemetryRecord& r, const ControlStatusExtra& extr
   return fmt::format(
       "{{\"controller\":\"{}\",\"cycles_seen\":{},\"cycle\":{},\"tool\":{},\"mode\":\"{}\",\"adaptive\":{},\"reasons\":[{}],"
       "\"force_n\":{:.1f},\"reference_n\":{:.1f},\"override_cmd_pct\":{},\"override_applied_pct\":{},"
-      "\"feed_hold\":{},\"cycle_running\":{},\"learning\":{},\"phase\":\"{}\"}}",
+      "\"feed_hold\":{},\"cycle_running\":{},\"learning\":{},\"phase\":\"{}\",\"fmin_pct\":{},\"fmax_pct\":{},"
+      "\"teeth\":{},\"model\":\"{}\"}}",
       extra.controller, extra.records, r.cycle, extra.tool, core::to_string(static_cast<core::SupervisorMode>(r.mode)),
       r.adaptive, reasons, std::isfinite(r.force_n) ? r.force_n : 0.0, r.reference_n, r.override_cmd_pct,
       r.override_applied_pct, r.feed_hold, r.cycle_running, r.learning,
-      core::to_string(static_cast<core::LearningPhase>(r.phase)));
+      core::to_string(static_cast<core::LearningPhase>(r.phase)), extra.override_min_pct, extra.override_max_pct,
+      extra.teeth, extra.model);
 }
 
 }  // namespace cncfnn::daemon

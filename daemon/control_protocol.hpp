@@ -42,6 +42,11 @@ struct ControlStatusExtra {
   const char* controller = "";
   std::uint64_t records = 0;  ///< cycles seen by the service thread (0: none yet)
   std::int32_t tool = 0;      ///< the active tool (0: unknown)
+  // What the active tool runs with (its tool-table entry over the config).
+  double override_min_pct = 0.0;  ///< FMIN
+  double override_max_pct = 0.0;  ///< FMAX
+  int teeth = 0;
+  std::string model{};  ///< file name of the live model ("" without one)
 };
 
 /// The reply payload of `status`: one JSON object on one line.

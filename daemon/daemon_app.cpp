@@ -22,6 +22,7 @@
 #include "daemon/control_server.hpp"
 #include "daemon/daemon_cycle.hpp"
 #include "daemon/lcm_publisher.hpp"
+#include "daemon/model_exchange.hpp"
 #include "daemon/model_mailbox.hpp"
 #include "daemon/model_persistence.hpp"
 #include "hal/monotonic_clock.hpp"
@@ -31,6 +32,7 @@
 #include "daemon/signal_policy.hpp"
 #include "daemon/start_plan.hpp"
 #include "daemon/state_directory.hpp"
+#include "daemon/tool_models.hpp"
 #include "daemon/tool_table.hpp"
 #include "daemon/backend_factory.hpp"
 
@@ -76,8 +78,9 @@ void write_latency_report(const std::string& path, const RtLoop& loop, const RtR
 // the default model starts), the last-good checkpoint, and the mailbox the
 // real-time side hands snapshots through. Nothing for other controllers.
 struct ModelSide {
-  std::optional<ModelPersistence> persist;
   std::unique_ptr<ModelMailbox> mailbox;
+  std::unique_ptr<ModelExchange> exchange;  // a tool change's model into the loop
+  std::unique_ptr<ToolModels> models;       // which file the live model is saved to
 };
 
 std::string fmt_vector(const Eigen::VectorXd& v) {
@@ -87,6 +90,7 @@ std::string fmt_vector(const Eigen::VectorXd& v) {
 }
 
 ModelSide prepare_model(core::FnnFeedController* fnn, const std::filesystem::path& model_path,
+                        const std::filesystem::path& state_dir,
                         spdlog::logger& log) {
   ModelSide side;
   if (fnn == nullptr) return side;
@@ -119,12 +123,14 @@ ModelSide prepare_model(core::FnnFeedController* fnn, const std::filesystem::pat
   }
   fnn->checkpoint();
   const core::FnnModel m = fnn->model();
-  side.persist = ModelPersistence{m.shape, m.we_initial, model_path};
   ModelSnapshot like;
   like.params = m.params;
   like.learner = m.learner;
   like.covariance = m.covariance.at(0);
+  like.we_initial = m.we_initial;
   side.mailbox = std::make_unique<ModelMailbox>(like);
+  side.exchange = std::make_unique<ModelExchange>(like);
+  side.models = std::make_unique<ToolModels>(*side.exchange, *fnn, state_dir, model_path, log);
   return side;
 }
 
@@ -173,8 +179,10 @@ bool stop_safely(RtLoop& loop, ServiceLoop& service, const DaemonConfig& cfg, sp
   return true;
 }
 
-int save_final_model(core::FnnFeedController* fnn, const std::filesystem::path& model_path, spdlog::logger& log) {
-  if (fnn == nullptr) return kExitOk;
+int save_final_model(core::FnnFeedController* fnn, ToolModels* models, spdlog::logger& log) {
+  if (fnn == nullptr || models == nullptr) return kExitOk;
+  models->finish();  // an offered model not yet taken goes back; a swap made is finished
+  const std::filesystem::path& model_path = models->live_file();
   try {
     config::save_model_atomic(model_path, fnn->model());
     log.info("model saved to {}", model_path.string());
@@ -197,11 +205,13 @@ int run(const DaemonConfig& cfg, const DaemonOptions& opt, spdlog::logger& log) 
   check_state_directory_writable(state_dir);
   const StateDirectoryLock state_lock(state_dir);
   const std::filesystem::path tools_file = std::filesystem::path(state_dir) / "tools.yaml";
-  ToolTable tools = ToolTable::load(tools_file);  // a bad file: exit 2 before the hardware, naming the line
+  const ToolLimits tool_limits{control::reference_range(cc), cc.supervisor.override_min_pct,
+                               cc.supervisor.override_max_pct};
+  ToolTable tools = ToolTable::load(tools_file, tool_limits);  // a bad file: exit 2 before the hardware, naming the line
   log.info("tool table {}: {} tool(s){}", tools_file.string(), tools.size(),
            std::filesystem::exists(tools_file) ? "" : " (no file yet: teach-in writes it)");
   auto* fnn = dynamic_cast<core::FnnFeedController*>(controller.get());
-  ModelSide model = prepare_model(fnn, model_path, log);
+  ModelSide model = prepare_model(fnn, model_path, state_dir, log);
   const TelemetryConfig& t = cfg.telemetry;
   LcmPublisher lcm(t.lcm_url,
                    LcmChannels{t.status_channel, t.event_channel, t.model_channel, t.trace_channel, t.health_channel},
@@ -227,7 +237,7 @@ int run(const DaemonConfig& cfg, const DaemonOptions& opt, spdlog::logger& log) 
   SpscChannel<HealthRecord> health(16);
   SpscChannel<control::OperatorRequest> requests(16);
   DaemonCycle cycle(cfg, CycleWiring{*hw.force, *hw.cnc, *controller, fnn, telemetry, events, model.mailbox.get(),
-                                     &health, &requests});
+                                     &health, &requests, model.exchange.get()});
   hw.force->activate();
   hw.cnc->activate();
   log.info("backends active: force_source={} cnc={}; controller={} reference={}N loop={}us controller_period={}us",
@@ -247,7 +257,7 @@ int run(const DaemonConfig& cfg, const DaemonOptions& opt, spdlog::logger& log) 
   const std::int64_t t_start = hal::monotonic_ns();
   sim::EmbeddedMachine* machine = hw.machine.get();
   ServiceLoop service(cfg,
-                      ServiceWiring{telemetry, events, health, model.mailbox.get(), model.persist ? &*model.persist : nullptr,
+                      ServiceWiring{telemetry, events, health, model.mailbox.get(), model.models.get(),
                                     lcm, notifier, loop, [machine] { if (machine) machine->service(); }, log,
                                     control_socket ? &*control_socket : nullptr, &requests,
                                     control::reference_range(cc), tools_file, std::move(tools)},
@@ -268,7 +278,7 @@ int run(const DaemonConfig& cfg, const DaemonOptions& opt, spdlog::logger& log) 
   const bool safe = cycle.counters().safe.load();
   hw.cnc->deactivate();
   hw.force->deactivate();
-  const int rc = save_final_model(fnn, model_path, log);
+  const int rc = save_final_model(fnn, model.models.get(), log);
   const LatencyHistogram& h = loop.latency();
   log.info("stopped {}: {} cycles, overruns {}, wake-up latency p50 {} us p99 {} us p99.9 {} us max {:.1f} us, "
            "telemetry drops {}, events {}, model reverts {}, lcm send failures {}",

@@ -113,7 +113,7 @@ void telemetry_schema(SchemaVisitor& v, TelemetryConfig& c) {
 
 void state_schema(SchemaVisitor& v, StateConfig& c) {
   field(v, {"directory", "", "systemd StateDirectory; --state-dir overrides"}, c.directory);
-  field(v, {"model_file", "", "file name in the directory"}, c.model_file);
+  field(v, {"model_file", "", "file name in the directory (tools with their own `model` in tools.yaml use theirs)"}, c.model_file);
   field(v, {"save_period_s", "s", "periodic atomic save while running"}, c.save_period_s,
         Range::open_closed(0.0, 86'400.0));
 }

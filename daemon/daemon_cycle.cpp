@@ -30,17 +30,24 @@ void DaemonCycle::maybe_snapshot(std::int64_t now_ns) noexcept {
   if (wiring_.mailbox == nullptr || wiring_.fnn == nullptr || now_ns < next_snapshot_ns_) return;
   ModelSnapshot* slot = wiring_.mailbox->try_begin_write();
   if (slot == nullptr) return;  // service side still busy with the last one: try next cycle
-  const core::FnnParams& p = wiring_.fnn->network().params();
-  // Every member at once (w23 of FNN5 terms included), so a new parameter
-  // cannot be left out of the saved model. The slot was sized from this
-  // model: equal sizes, so Eigen copies without allocating (counted in
-  // tests/daemon/daemon_cycle_alloc_test.cpp).
-  slot->params = p;
-  slot->learner = wiring_.fnn->learner().state();
-  wiring_.fnn->learner().rls(0).copy_covariance(slot->covariance);  // presized: no allocation
-  slot->t_ns = now_ns;
+  // The slot was sized from this model: equal sizes, so Eigen copies
+  // without allocating (counted in tests/daemon/daemon_cycle_alloc_test.cpp).
+  fill_snapshot(*wiring_.fnn, now_ns, model_generation_, *slot);
   wiring_.mailbox->publish();
   next_snapshot_ns_ = now_ns + snapshot_period_ns_;
+}
+
+void DaemonCycle::maybe_adopt_model(std::int64_t now_ns) noexcept {
+  if (wiring_.exchange == nullptr || wiring_.fnn == nullptr) return;
+  const ModelSnapshot* next = wiring_.exchange->try_take();
+  if (next == nullptr) return;
+  fill_snapshot(*wiring_.fnn, now_ns, model_generation_, wiring_.exchange->outgoing_slot());
+  const bool adopted = wiring_.fnn->adopt_model(next->params, next->we_initial, next->learner, next->covariance);
+  if (adopted) {
+    ++model_generation_;
+    next_snapshot_ns_ = now_ns;  // the new model on LCM at once
+  }
+  wiring_.exchange->taken(adopted);
 }
 
 void DaemonCycle::maybe_health(const CycleContext& ctx) noexcept {
@@ -64,6 +71,7 @@ bool DaemonCycle::run_cycle(const CycleContext& ctx) noexcept {
   if (wiring_.requests != nullptr) {
     for (control::OperatorRequest req; wiring_.requests->try_pop(req);) (void)cycle_.apply(req);
   }
+  maybe_adopt_model(now);
   const control::CycleOutput& out =
       hal_.run({now, ctx.wake.dt_ns, ctx.cycle}, {ctx.stopping, ctx.hard_stop});
   emit_events(out);

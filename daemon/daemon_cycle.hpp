@@ -10,6 +10,7 @@
 #include "core/feed_controller.hpp"
 #include "core/fnn_feed_controller.hpp"
 #include "daemon/daemon_config.hpp"
+#include "daemon/model_exchange.hpp"
 #include "daemon/model_mailbox.hpp"
 #include "daemon/rt_loop.hpp"
 #include "daemon/spsc_channel.hpp"
@@ -29,6 +30,7 @@ struct CycleWiring {
   ModelMailbox* mailbox;         ///< null when the controller has no model
   SpscChannel<HealthRecord>* health = nullptr;  ///< once a second; null: not published
   SpscChannel<control::OperatorRequest>* requests = nullptr;  ///< from the control socket; null: none
+  ModelExchange* exchange = nullptr;  ///< a tool change's model (with fnn); null: none
 };
 
 /// How often the loop copies its counters out (cncfnn_lcm::health_t).
@@ -47,6 +49,8 @@ class DaemonCycle final : public RtCycle {
  private:
   void emit_events(const control::CycleOutput& out) noexcept;
   void maybe_snapshot(std::int64_t now_ns) noexcept;
+  /// A tool change's model, offered by the service side: live from this cycle on.
+  void maybe_adopt_model(std::int64_t now_ns) noexcept;
   void maybe_health(const CycleContext& ctx) noexcept;
 
   CycleWiring wiring_;
@@ -55,6 +59,7 @@ class DaemonCycle final : public RtCycle {
   std::int64_t snapshot_period_ns_;
   std::int64_t next_snapshot_ns_ = 0;
   std::int64_t next_health_ns_ = 0;
+  std::uint64_t model_generation_ = 0;
 };
 
 }  // namespace cncfnn::daemon

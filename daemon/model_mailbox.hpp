@@ -5,10 +5,12 @@
 // the service side has released it, so neither ever waits.
 
 #include <atomic>
+#include <cstdint>
 
 #include <Eigen/Core>
 
 #include "core/combined_learner.hpp"
+#include "core/fnn_feed_controller.hpp"
 #include "core/fnn_params.hpp"
 
 namespace cncfnn::daemon {
@@ -19,8 +21,24 @@ struct ModelSnapshot {
   core::FnnParams params;
   core::LearnerState learner;
   Eigen::MatrixXd covariance;
+  Eigen::MatrixXd we_initial;   ///< the consequents before any learning, of this model
   std::int64_t t_ns = 0;
+  std::uint64_t generation = 0;  ///< which live model: +1 at every tool change that swapped it (model_exchange.hpp)
 };
+
+/// Every part of the FNN's live model into `out`, sized like it (so nothing
+/// allocates: real-time path).
+inline void fill_snapshot(const core::FnnFeedController& fnn, std::int64_t t_ns, std::uint64_t generation,
+                          ModelSnapshot& out) noexcept {
+  // Every member at once (w23 of FNN5 terms included), so a new parameter
+  // cannot be left out of the saved model.
+  out.params = fnn.network().params();
+  out.learner = fnn.learner().state();
+  fnn.learner().rls(0).copy_covariance(out.covariance);  // presized: no allocation
+  out.we_initial = fnn.we_initial();
+  out.t_ns = t_ns;
+  out.generation = generation;
+}
 
 class ModelMailbox {
  public:

@@ -93,7 +93,8 @@ ServiceLoop::ServiceLoop(const DaemonConfig& config, const ServiceWiring& wiring
       next_model_ns_(now_ns),
       next_save_ns_(now_ns + static_cast<std::int64_t>(config.state.save_period_s * 1e9)),
       teach_(config.teach_in.fraction, config.teach_in.min_cut_s),
-      tools_(wiring.tools) {}
+      tools_(wiring.tools),
+      active_(config_tool()) {}
 
 void ServiceLoop::take_signal(int sig) {
   switch (signal_action(sig)) {
@@ -146,12 +147,13 @@ void ServiceLoop::service_model(std::int64_t now) {
   const ModelSnapshot* s = w_.mailbox->try_read();
   if (s == nullptr) return;
   w_.lcm.publish(to_lcm_model(s->params, s->learner, s->t_ns, controller_name_));
-  if (now >= next_save_ns_ || save_now_) {
-    const core::FnnModel m{w_.persist->shape, s->params, w_.persist->we_initial, s->learner, {s->covariance}};
+  const std::filesystem::path file = w_.models->file_for(s->generation);  // the model's own tool's file
+  if ((now >= next_save_ns_ || save_now_) && !file.empty()) {
+    const core::FnnModel m{w_.models->shape(), s->params, s->we_initial, s->learner, {s->covariance}};
     try {
-      config::save_model_atomic(w_.persist->file, m);
+      config::save_model_atomic(file, m);
       ++model_saves_;
-      w_.log.info("model saved to {}{}", w_.persist->file.string(), save_now_ ? " (on request)" : "");
+      w_.log.info("model saved to {}{}", file.string(), save_now_ ? " (on request)" : "");
     } catch (const std::exception& ex) {
       ++model_save_failures_;
       w_.log.error("{}", ex.what());
@@ -189,7 +191,7 @@ std::string ServiceLoop::reload(const char* why) {
   ToolTable table;
   if (plan.accepted && !w_.tools_file.empty()) {
     try {
-      table = ToolTable::load(w_.tools_file);
+      table = ToolTable::load(w_.tools_file, tool_limits());
     } catch (const std::exception& e) {
       plan.accepted = false;
       plan.message = fmt::format("reload rejected, running on unchanged: {}", e.what());
@@ -199,20 +201,36 @@ std::string ServiceLoop::reload(const char* why) {
     w_.log.warn("{}: {}", why, plan.message);
     return "error " + plan.message;
   }
-  if (plan.reference_n) {
+  const bool known_tool = active_tool_ > 0;
+  if (plan.reference_n && !known_tool) {  // with a known tool its settings are sent again below
     if (w_.requests == nullptr || !w_.requests->try_push({control::OperatorRequestKind::kReference, *plan.reference_n})) {
       const std::string m = "reload rejected, running on unchanged: the loop's request queue is full, try again";
       w_.log.warn("{}: {}", why, m);
       return "error " + m;
     }
-    running_.cycle.controller.reference_n = *plan.reference_n;
   }
+  if (plan.reference_n) running_.cycle.controller.reference_n = *plan.reference_n;
   tools_ = std::move(table);
   w_.log.info("{}: {}", why, plan.message);
-  // The table's entry for the tool in the spindle goes before the config's reference.
-  const std::int32_t tool = active_tool_;
-  if (tool > 0 && tools_.find(tool)) (void)select_tool(tool);
+  // The tool in the spindle runs its (new) table entry over the (new) config;
+  // should that have to wait, follow_tool() sends it with the next record.
+  if (known_tool) {
+    const std::int32_t tool = active_tool_;
+    active_tool_ = -1;
+    (void)select_tool(tool);
+  }
   return "ok " + plan.message;
+}
+
+ResolvedTool ServiceLoop::config_tool() const {
+  const control::ControlCycleConfig& c = running_.cycle;
+  return {{c.controller.reference_n, c.supervisor.override_min_pct, c.supervisor.override_max_pct, c.conditioning.teeth},
+          running_.state.model_file};
+}
+
+ToolLimits ServiceLoop::tool_limits() const {
+  const control::ControlCycleConfig& c = running_.cycle;
+  return {control::reference_range(c), c.supervisor.override_min_pct, c.supervisor.override_max_pct};
 }
 
 void ServiceLoop::follow_tool(std::int32_t cnc_tool) {
@@ -222,26 +240,27 @@ void ServiceLoop::follow_tool(std::int32_t cnc_tool) {
 }
 
 std::string ServiceLoop::select_tool(std::int32_t tool) {
-  active_tool_ = tool;
-  if (tool == 0) return "ok tool unknown: reference stays";
+  if (tool <= 0) {
+    active_tool_ = tool;
+    return "ok tool unknown: the settings stay";
+  }
+  if (w_.models != nullptr && w_.models->busy()) return "";  // the last change's model is still being swapped
   const std::optional<ToolEntry> e = tools_.find(tool);
-  if (!e) {
-    const std::string m = fmt::format("tool {} is not in the tool table: reference stays {} N (teach-in, or add it to {})",
-                                      tool, running_.cycle.controller.reference_n, w_.tools_file.string());
-    w_.log.info("{}", m);
-    return "ok " + m;
+  const ResolvedTool r = resolve_tool(e, config_tool());
+  const control::ToolSettings& s = r.settings;
+  if (w_.requests == nullptr || !w_.requests->try_push({control::OperatorRequestKind::kTool, 0.0, s})) return "";
+  active_tool_ = tool;
+  active_ = r;
+  std::string m = fmt::format("tool {}{}: reference {} N, FMIN {} %, FMAX {} %, {} teeth", tool,
+                              e ? "" : " is not in the tool table, the config's settings", s.reference_n,
+                              s.override_min_pct, s.override_max_pct, s.teeth);
+  if (w_.models != nullptr) {
+    const std::string model = w_.models->offer(r.model);
+    m += model.empty() ? fmt::format(", model {} (live)", r.model) : ", " + model;
   }
-  if (!w_.reference_range.contains(e->reference_n)) {
-    const std::string m = fmt::format("tool {}: the table's reference {} N is outside ({}, {}) N: reference stays {} N",
-                                      tool, e->reference_n, w_.reference_range.above_n, w_.reference_range.below_n,
-                                      running_.cycle.controller.reference_n);
-    w_.log.warn("{}", m);
-    return "error " + m;
-  }
-  const std::string done = fmt::format("tool {}: reference {} N (tool table)", tool, e->reference_n);
-  std::string reply = request({control::OperatorRequestKind::kReference, e->reference_n}, done.c_str());
-  if (reply.rfind("ok", 0) == 0) running_.cycle.controller.reference_n = e->reference_n;
-  return reply;
+  if (e) m += " (tool table)";
+  w_.log.info("{}", m);
+  return "ok " + m;
 }
 
 std::string ServiceLoop::teach_in(ControlVerb verb) {
@@ -276,7 +295,6 @@ std::string ServiceLoop::teach_in(ControlVerb verb) {
                                        r->peak_n, r->seconds, r->reference_n, config_.teach_in.fraction);
   std::string reply = request({control::OperatorRequestKind::kReference, r->reference_n}, done.c_str());
   if (reply.rfind("ok", 0) != 0) return reply;
-  running_.cycle.controller.reference_n = r->reference_n;
   (void)request({control::OperatorRequestKind::kEnable, 0.0}, "adaptive on");
   if (active_tool_ != 0 && !w_.tools_file.empty()) {  // stored for this tool
     tools_.set_reference(active_tool_, r->reference_n);
@@ -299,7 +317,10 @@ std::string ServiceLoop::handle_control(std::string_view line) {
   const ControlCommand cmd = parse_control_line(line);
   switch (cmd.verb) {
     case ControlVerb::kStatus:
-      return "ok " + status_json(last_, ControlStatusExtra{controller_name_, records_, active_tool_});
+      return "ok " + status_json(last_, ControlStatusExtra{controller_name_, records_, active_tool_,
+                                                           active_.settings.override_min_pct,
+                                                           active_.settings.override_max_pct, active_.settings.teeth,
+                                                           w_.models ? w_.models->live_file().filename().string() : ""});
     case ControlVerb::kEnable:
       if (teach_.active()) {
         teach_.cancel();
@@ -315,18 +336,23 @@ std::string ServiceLoop::handle_control(std::string_view line) {
                            "supervisor.overload_force_n)", cmd.value, range.above_n, range.below_n);
       }
       const std::string done = fmt::format("reference {} N", cmd.value);
-      std::string reply = request({control::OperatorRequestKind::kReference, cmd.value}, done.c_str());
-      if (reply.rfind("ok", 0) == 0) running_.cycle.controller.reference_n = cmd.value;
-      return reply;
+      return request({control::OperatorRequestKind::kReference, cmd.value}, done.c_str());  // until the next tool change
     }
     case ControlVerb::kTool:
       operator_tool_ = static_cast<std::int32_t>(cmd.value);
       if (operator_tool_ == 0) {
         const std::int32_t cnc_tool = last_.tool_number;
         active_tool_ = -1;  // re-select whatever the CNC says
-        return select_tool(cnc_tool) + " (following the CNC's tool number)";
+        const std::string r = select_tool(cnc_tool);
+        return r.empty() ? "ok following the CNC's tool number (its settings follow)"
+                         : r + " (following the CNC's tool number)";
       }
-      return select_tool(operator_tool_);
+      {
+        const std::string r = select_tool(operator_tool_);
+        return r.empty() ? fmt::format("ok tool {} (its settings follow within milliseconds: a model change was in flight)",
+                                       operator_tool_)
+                         : r;
+      }
     case ControlVerb::kSave:
       if (w_.mailbox == nullptr) return fmt::format("error controller {} has no model to save", controller_name_);
       save_now_ = true;
@@ -364,6 +390,10 @@ void ServiceLoop::tick() {
   drain_events();
   publish_health();
   service_model(now);
+  if (w_.models != nullptr) {
+    const std::string m = w_.models->poll();
+    if (!m.empty()) w_.log.info("{}", m);
+  }
   if (w_.backend_service) w_.backend_service();
   if (w_.control != nullptr) w_.control->poll(now, [this](std::string_view line) { return handle_control(line); });
   (void)w_.notifier.watchdog(w_.loop.cycles(), now);

@@ -25,6 +25,7 @@
 #include "daemon/lcm_publisher.hpp"
 #include "daemon/limitation_log.hpp"
 #include "daemon/teach_in.hpp"
+#include "daemon/tool_models.hpp"
 #include "daemon/tool_table.hpp"
 #include "daemon/model_mailbox.hpp"
 #include "daemon/rt_loop.hpp"
@@ -34,19 +35,12 @@
 
 namespace cncfnn::daemon {
 
-/// What the service side needs to turn a snapshot into a model file.
-struct ModelPersistence {
-  core::FnnShape shape;
-  Eigen::MatrixXd we_initial;
-  std::filesystem::path file;
-};
-
 struct ServiceWiring {
   SpscChannel<TelemetryRecord>& telemetry;
   SpscChannel<EventRecord>& events;
   SpscChannel<HealthRecord>& health;
   ModelMailbox* mailbox;                  ///< null: the controller has no model
-  const ModelPersistence* persist;        ///< with mailbox
+  ToolModels* models;                     ///< with mailbox: which file each snapshot goes to, per-tool models
   LcmPublisher& lcm;
   SdNotifier& notifier;
   const RtLoop& loop;
@@ -87,10 +81,15 @@ class ServiceLoop {
   std::string teach_in(ControlVerb verb);
   /// The active tool is the operator's (cncfnnctl tool T) or else the CNC's.
   void follow_tool(std::int32_t cnc_tool);
+  /// Sends the tool's settings (its table entry over the config's) and offers
+  /// its model; "" when it must wait (a model change in flight, a full queue).
   std::string select_tool(std::int32_t tool);
+  /// The config's settings: what a tool without a table entry runs with.
+  [[nodiscard]] ResolvedTool config_tool() const;
+  [[nodiscard]] ToolLimits tool_limits() const;
 
   const DaemonConfig& config_;
-  DaemonConfig running_;  // what the loop runs now: the start's config plus accepted reloads and references
+  DaemonConfig running_;  // the config the loop runs: the start's plus accepted reloads (not the tool's or operator's values)
   ServiceWiring w_;
   sigset_t handled_;
   const char* controller_name_;
@@ -106,6 +105,7 @@ class ServiceLoop {
   ToolTable tools_;
   std::int32_t operator_tool_ = 0;  // 0: follow the CNC
   std::int32_t active_tool_ = 0;    // 0: unknown
+  ResolvedTool active_;             // what the active tool runs with
   std::uint64_t records_ = 0;
   std::uint64_t events_seen_ = 0;
   std::uint64_t model_saves_ = 0;

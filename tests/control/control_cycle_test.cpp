@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 
@@ -21,6 +22,7 @@ constexpr std::int64_t kLoopNs = 1'000'000;
 class ScriptedCut {
  public:
   explicit ScriptedCut(double force_n) : force_n_(force_n) { cnc_.cycle_running = true; }
+  void set_force(double force_n) { force_n_ = force_n; }
 
   CycleOutput step(ControlCycle& cycle, hal::Status cnc_status = hal::Status::kOk) {
     t_ns_ += kLoopNs;
@@ -190,6 +192,96 @@ TEST(ControlCycle, ReferenceOutsideCutOnToOverloadIsRefusedAndAnAcceptedOneReach
   for (int i = 0; i < 3000; ++i) o = cut.step(cycle);
   EXPECT_EQ(o.record.reference_n, 250.0);
   EXPECT_EQ(o.command.override_pct, 40);  // the PI drives down to FMIN: the new reference acts
+}
+
+ToolSettings tool_like_config(const ControlCycleConfig& c) {
+  return {c.controller.reference_n, c.supervisor.override_min_pct, c.supervisor.override_max_pct,
+          c.conditioning.teeth};
+}
+
+TEST(ControlCycle, AToolsFmaxBelowTheConfigsCapsTheOverrideAndItsReferenceActs) {
+  ControlCycleConfig c = lowpass_config();
+  core::PiFeedController pi(core::PiFeedControllerConfig{});
+  ControlCycle cycle(c, pi, nullptr);
+  ScriptedCut cut(300.0);
+  CycleOutput o = run_to_fmax(cycle, cut);  // 150 % (the config's FMAX)
+  ToolSettings t = tool_like_config(c);
+  t.override_max_pct = 120.0;
+  t.reference_n = 700.0;
+  ASSERT_TRUE(cycle.apply({OperatorRequestKind::kTool, 0.0, t}));
+  int highest = 0;
+  for (int i = 0; i < 2000; ++i) {
+    o = cut.step(cycle);
+    if (i > 5) highest = std::max(highest, o.command.override_pct);  // down at the fall slew first
+  }
+  EXPECT_EQ(highest, 120);
+  EXPECT_EQ(o.command.override_pct, 120);
+  EXPECT_EQ(o.record.reference_n, 700.0);
+  EXPECT_DOUBLE_EQ(cycle.supervisor().override_max_pct(), 120.0);
+  // The next tool has a FMIN above the config's: a reference below the force drives it there, not lower.
+  t = tool_like_config(c);
+  t.override_min_pct = 70.0;
+  t.reference_n = 200.0;
+  ASSERT_TRUE(cycle.apply({OperatorRequestKind::kTool, 0.0, t}));
+  for (int i = 0; i < 3000; ++i) o = cut.step(cycle);
+  EXPECT_EQ(o.command.override_pct, 70);
+}
+
+TEST(ControlCycle, AToolIsAppliedWholeOrNotAtAllAndNeverWidensTheConfiguredRange) {
+  ControlCycleConfig c = lowpass_config();
+  core::PiFeedController pi(core::PiFeedControllerConfig{});
+  ControlCycle cycle(c, pi, nullptr);
+  ToolSettings wider = tool_like_config(c);
+  wider.reference_n = 500.0;
+  wider.override_max_pct = c.supervisor.override_max_pct + 1.0;
+  ToolSettings lower = tool_like_config(c);
+  lower.reference_n = 500.0;
+  lower.override_min_pct = c.supervisor.override_min_pct - 1.0;
+  ToolSettings crossed = tool_like_config(c);
+  crossed.reference_n = 500.0;
+  crossed.override_min_pct = 120.0;
+  crossed.override_max_pct = 110.0;
+  ToolSettings no_teeth = tool_like_config(c);
+  no_teeth.reference_n = 500.0;
+  no_teeth.teeth = 0;
+  ToolSettings bad_reference = tool_like_config(c);
+  bad_reference.reference_n = c.supervisor.overload_force_n;
+  bad_reference.teeth = 4;
+  for (const ToolSettings& t : {wider, lower, crossed, no_teeth, bad_reference}) {
+    EXPECT_FALSE(cycle.apply({OperatorRequestKind::kTool, 0.0, t}));
+    EXPECT_EQ(cycle.reference_n(), c.controller.reference_n);
+    EXPECT_EQ(cycle.teeth(), c.conditioning.teeth);
+    EXPECT_DOUBLE_EQ(cycle.supervisor().override_min_pct(), c.supervisor.override_min_pct);
+    EXPECT_DOUBLE_EQ(cycle.supervisor().override_max_pct(), c.supervisor.override_max_pct);
+  }
+}
+
+// Cycles from a force drop until the tooth-peak force shows it: one tooth period.
+int cycles_until_drop_shows(ControlCycle& cycle, ScriptedCut& cut) {
+  cut.set_force(600.0);
+  for (int i = 0; i < 200; ++i) (void)cut.step(cycle);
+  cut.set_force(300.0);
+  for (int i = 1; i <= 200; ++i) {
+    if (cut.step(cycle).record.force_n < 301.0) return i;
+  }
+  return -1;
+}
+
+TEST(ControlCycle, AToolsTeethSetTheToothPeriodOfTheConditioning) {
+  ControlCycleConfig c;  // tooth peak at 1200 rpm, 2 teeth: 25 ms
+  c.supervisor.flatline_band_n = 0.0;
+  core::ConstantFeedController constant(core::ConstantFeedControllerConfig{100.0});
+  ControlCycle cycle(c, constant, nullptr);
+  ScriptedCut cut(600.0);
+  EXPECT_NEAR(cycles_until_drop_shows(cycle, cut), 25, 1);
+  ToolSettings t = tool_like_config(c);
+  t.teeth = 5;  // 10 ms
+  ASSERT_TRUE(cycle.apply({OperatorRequestKind::kTool, 0.0, t}));
+  EXPECT_EQ(cycle.teeth(), 5);
+  EXPECT_NEAR(cycles_until_drop_shows(cycle, cut), 10, 1);
+  t.teeth = 1;  // 50 ms: the window was sized for it
+  ASSERT_TRUE(cycle.apply({OperatorRequestKind::kTool, 0.0, t}));
+  EXPECT_NEAR(cycles_until_drop_shows(cycle, cut), 50, 1);
 }
 
 TEST(ControlCycle, RejectsAControllerPeriodShorterThanTheLoop) {

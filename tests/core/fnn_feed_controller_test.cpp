@@ -3,6 +3,7 @@
 #include "core/fnn_feed_controller.hpp"
 
 #include "core/fnn_model_text.hpp"
+#include "tests/support/allocation_counter.hpp"
 
 #include <gtest/gtest.h>
 
@@ -297,6 +298,49 @@ TEST(FnnFeedController, Fnn5ControllerSavedAndReloadedIsTheRunningOneAndLearnsOn
     EXPECT_EQ(b.network().params().fnn5_anchor, a.network().params().fnn5_anchor);
     EXPECT_EQ(largest_output_difference(a.network(), b.network()), 0.0);
   }
+}
+
+// A tool change in the daemon: the other tool's learned model becomes the live
+// one on the real-time path, without allocating and without a step in the
+// override; a revert afterwards goes back to it, not to the old tool's rules.
+TEST(FnnFeedController, AdoptModelMakesAnotherLearnedModelLiveWithoutAllocatingOrAStep) {
+  FnnFeedController tool_a(FnnFeedControllerConfig{});
+  FnnFeedController tool_b(FnnFeedControllerConfig{});
+  StepLoad loop_a;
+  loop_a.run(tool_a, 1500);
+  StepLoad loop_b;
+  loop_b.run(tool_b, 3000);
+  const FnnModel b = tool_b.model();
+  ASSERT_NE(b.params.we, tool_a.network().params().we);
+  const double before = loop_a.override_pct;
+  test::arm_allocation_counter();
+  const bool adopted = tool_a.adopt_model(b.params, b.we_initial, b.learner, b.covariance[0]);
+  const std::uint64_t allocations = test::disarm_allocation_counter();
+  ASSERT_TRUE(adopted);
+  EXPECT_EQ(allocations, 0u);
+  EXPECT_EQ(tool_a.network().params().we, b.params.we);
+  EXPECT_EQ(tool_a.network().params().centre, b.params.centre);
+  EXPECT_EQ(tool_a.learner().state().updates, b.learner.updates);
+  EXPECT_EQ(tool_a.learner().rls(0).covariance(), b.covariance[0]);
+  // At the reference the next command is the applied override plus the rules' ZO output: no jump.
+  const double next = tool_a.step({750.0, 750.0, before, 0.008, true}).override_pct;
+  EXPECT_NEAR(next, before, 0.5);
+  for (int k = 0; k < 50; ++k) (void)tool_a.step({750.0 + 300.0 * std::sin(0.3 * k), 750.0, before, 0.008, true});
+  tool_a.restore_checkpoint();
+  EXPECT_EQ(tool_a.network().params().we, b.params.we);  // the adopted model is the checkpoint
+}
+
+TEST(FnnFeedController, AdoptModelOfAnotherShapeChangesNothing) {
+  FnnFeedController gaussian(FnnFeedControllerConfig{});
+  FnnFeedControllerConfig c;
+  c.membership = MembershipKind::kFnn5;
+  const FnnModel fnn5 = FnnFeedController(c).model();  // w23 and anchors: sizes differ
+  const FnnParams before = gaussian.network().params();
+  EXPECT_FALSE(gaussian.adopt_model(fnn5.params, fnn5.we_initial, fnn5.learner, fnn5.covariance[0]));
+  const FnnModel same = gaussian.model();
+  EXPECT_FALSE(gaussian.adopt_model(same.params, same.we_initial, same.learner, Eigen::MatrixXd::Identity(3, 3)));
+  EXPECT_EQ(gaussian.network().params().we, before.we);
+  EXPECT_EQ(gaussian.network().params().w23, before.w23);
 }
 
 TEST(FnnFeedController, WarmStartLoadsALearnedModel) {

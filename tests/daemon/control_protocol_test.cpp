@@ -58,7 +58,7 @@ TEST(ControlProtocol, StatusIsOneJsonLineWithTheLimitationsByName) {
   r.reference_n = 750.0;
   r.override_cmd_pct = 150;
   r.adaptive = false;
-  const std::string s = status_json(r, {"fnn", 42});
+  const std::string s = status_json(r, {"fnn", 42, 7, 60.0, 120.0, 3, "model-t7.txt"});
   EXPECT_EQ(s.find('\n'), std::string::npos);
   EXPECT_EQ(s.front(), '{');
   EXPECT_EQ(s.back(), '}');
@@ -69,6 +69,8 @@ TEST(ControlProtocol, StatusIsOneJsonLineWithTheLimitationsByName) {
   EXPECT_NE(s.find(core::supervisor_flag_name(core::kSupFlagSlewLimited)), std::string::npos) << s;
   EXPECT_NE(s.find("\"force_n\":612.3"), std::string::npos) << s;
   EXPECT_NE(s.find("\"controller\":\"fnn\""), std::string::npos) << s;
+  EXPECT_NE(s.find("\"tool\":7"), std::string::npos) << s;
+  EXPECT_NE(s.find("\"fmin_pct\":60,\"fmax_pct\":120,\"teeth\":3,\"model\":\"model-t7.txt\"}"), std::string::npos) << s;
   r.force_n = std::nan("");  // JSON has no NaN: a dead sensor reads 0 here, the reasons say why
   EXPECT_NE(status_json(r, {"fnn", 1}).find("\"force_n\":0.0"), std::string::npos);
 }

@@ -3,7 +3,8 @@
 // model snapshots) allocates nothing and takes no lock over 10^5 cycles,
 // counted inside the real RtLoop thread while a service thread drains the
 // queues, releases snapshots, builds spare machines and sends operator
-// requests (adaptive off and on, a new reference) concurrently.
+// requests (adaptive off and on, a new reference) and tool changes (settings
+// and a model swapped in through the ModelExchange) concurrently.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -59,16 +60,39 @@ TEST_P(DaemonCycleAllocation, FullCycleWithLearningAllocatesNothingAndTakesNoLoc
   std::uint64_t snapshots = 0;
   std::uint64_t learning_records = 0;
   std::uint64_t disabled_records = 0;
+  std::uint64_t tool_changes = 0;
+  std::uint64_t second_tool_records = 0;
+  // Two tools: the second's model is the default one, then each change
+  // offers the model the last change gave back (ping-pong of two models).
+  ModelSnapshot other_model = test::EmulatedCycleRig::snapshot_like(rig.fnn);
   std::thread service([&] {
     TelemetryRecord r;
     EventRecord e;
     std::uint64_t next_request = 20'000;
+    std::uint64_t next_tool_change = 5'000;
     int k = 0;
     while (!stop.load()) {
       while (telemetry.try_pop(r)) {
         ++records;
         learning_records += r.learning ? 1 : 0;
         disabled_records += r.adaptive ? 0 : 1;
+        second_tool_records += r.reference_n == 650.0 ? 1 : 0;
+      }
+      if (records >= next_tool_change && rig.exchange.state() == ModelExchange::kIdle) {  // a tool change
+        const bool second = tool_changes % 2 == 0;
+        const control::ToolSettings t = second ? control::ToolSettings{650.0, 50.0, 120.0, 3}
+                                               : control::ToolSettings{750.0, 40.0, 150.0, 2};
+        if (rig.requests.try_push({control::OperatorRequestKind::kTool, 0.0, t})) {
+          ModelSnapshot* slot = rig.exchange.try_begin_offer();
+          *slot = other_model;
+          rig.exchange.offer();
+          ++tool_changes;
+          next_tool_change += 7'000;
+        }
+      }
+      if (rig.exchange.state() == ModelExchange::kTaken) {
+        other_model = rig.exchange.outgoing();  // the old tool's model (the daemon saves it)
+        rig.exchange.release();
       }
       if (records >= next_request) {  // an operator at the control socket: off, reference, on
         const control::OperatorRequest reqs[] = {{control::OperatorRequestKind::kDisable, 0.0},
@@ -103,6 +127,9 @@ TEST_P(DaemonCycleAllocation, FullCycleWithLearningAllocatesNothingAndTakesNoLoc
   EXPECT_GE(hw.machine->runs_completed(), 2u);
   EXPECT_GT(records, 50'000u);
   EXPECT_GT(disabled_records, 1'000u);  // the operator's requests reached the cycle
+  EXPECT_GE(tool_changes, 10u);           // tool changes with a model swap each
+  EXPECT_GT(second_tool_records, 10'000u);
+  EXPECT_NE(rig.exchange.state(), ModelExchange::kRefused);
 }
 
 INSTANTIATE_TEST_SUITE_P(GaussianAndFnn5Terms, DaemonCycleAllocation,

@@ -636,31 +636,78 @@ TEST_F(DaemonIntegration, TeachInSetsTheReferenceToTheLargestForceOfTheCutAtTheP
   EXPECT_NE(table.find("{number: 1, reference_n: "), std::string::npos) << table;
 }
 
-TEST_F(DaemonIntegration, AToolChangeSwitchesTheReferenceFromTheToolTableWithoutARestart) {
-  std::ofstream(dir_ / "state" / "tools.yaml") << "tools:\n  - {number: 1, reference_n: 700}\n"
-                                                   "  - {number: 7, reference_n: 420}\n";
+// A tool change mid-program (the operator's `tool T`, then back to the CNC's
+// T1): the tool table's reference, FMIN, teeth and learned model apply
+// without a restart; each tool's model is saved to its own file and comes
+// back with what it had learned.
+TEST_F(DaemonIntegration, AToolChangeSwitchesReferenceLimitsTeethAndModelFromTheToolTableWithoutARestart) {
+  std::ofstream(dir_ / "state" / "tools.yaml")
+      << "tools:\n  - {number: 1, reference_n: 700}\n"
+         "  - {number: 7, reference_n: 250, override_min_pct: 80, teeth: 3, model: model-t7.txt}\n";
+  LcmCapture cap(capture_url_);
+  ASSERT_TRUE(cap.good());
   DaemonProcess d(args(write_config(base_config())), dir_ / "out.log");
   ASSERT_TRUE(d.wait_for_output("control socket", 10.0)) << d.output();
   const fs::path sock = dir_ / "state" / "control.sock";
   const fs::path out = dir_ / "ctl.txt";
-  ASSERT_TRUE(d.wait_for_output("tool 1: reference 700 N (tool table)", 5.0)) << d.output();  // the CNC's T1
-  sleep_s(0.3);
-  EXPECT_NE(cncfnnctl(sock, "status", out).out.find("\"reference_n\":700.0"), std::string::npos);
+  ASSERT_TRUE(d.wait_for_output("tool 1: reference 700 N", 5.0)) << d.output();  // the CNC's T1
+  CtlResult st = status_once_controlling(sock, out);
+  EXPECT_NE(st.out.find("\"reference_n\":700.0"), std::string::npos) << st.out;
+  EXPECT_NE(st.out.find("\"model\":\"model.txt\""), std::string::npos) << st.out;
+  sleep_s(1.5);  // T1 learns
   const CtlResult t7 = cncfnnctl(sock, "tool 7", out);
-  EXPECT_EQ(t7.exit_code, 0) << t7.out;
-  sleep_s(0.3);
-  CtlResult st = cncfnnctl(sock, "status", out);
+  ASSERT_EQ(t7.exit_code, 0) << t7.out;
+  EXPECT_NE(t7.out.find("tool 7: reference 250 N, FMIN 80 %, FMAX 150 %, 3 teeth, model model-t7.txt (new: the default "
+                        "model) (tool table)"),
+            std::string::npos)
+      << t7.out;
+  ASSERT_TRUE(d.wait_for_output("model-t7.txt live; the previous tool's model saved to", 2.0)) << d.output();
+  EXPECT_TRUE(fs::exists(dir_ / "state" / "model.txt"));  // T1's learning kept at the change
+  sleep_s(2.5);  // T7 cuts and learns with its own rules
+  st = cncfnnctl(sock, "status", out);
   EXPECT_NE(st.out.find("\"tool\":7"), std::string::npos) << st.out;
-  EXPECT_NE(st.out.find("\"reference_n\":420.0"), std::string::npos) << st.out;
-  const CtlResult t9 = cncfnnctl(sock, "tool 9", out);  // not in the table: the reference stays
-  EXPECT_NE(t9.out.find("tool 9 is not in the tool table: reference stays 420 N"), std::string::npos) << t9.out;
-  EXPECT_EQ(cncfnnctl(sock, "tool 0", out).exit_code, 0);  // back to the CNC's tool
-  sleep_s(0.3);
+  EXPECT_NE(st.out.find("\"reference_n\":250.0"), std::string::npos) << st.out;
+  EXPECT_NE(st.out.find("\"fmin_pct\":80,\"fmax_pct\":150,\"teeth\":3,\"model\":\"model-t7.txt\""),
+            std::string::npos)
+      << st.out;
+  const CtlResult t9 = cncfnnctl(sock, "tool 9", out);  // not in the table: the config's settings, T7's model stays
+  EXPECT_NE(t9.out.find("tool 9 is not in the tool table, the config's settings: reference 750 N"), std::string::npos)
+      << t9.out;
+  ASSERT_TRUE(d.wait_for_output("model.txt live; the previous tool's model saved to", 2.0)) << d.output();
+  EXPECT_EQ(cncfnnctl(sock, "tool 0", out).exit_code, 0);  // back to the CNC's tool: T1, the shared model file
+  sleep_s(0.5);
   st = cncfnnctl(sock, "status", out);
   EXPECT_NE(st.out.find("\"tool\":1"), std::string::npos) << st.out;
   EXPECT_NE(st.out.find("\"reference_n\":700.0"), std::string::npos) << st.out;
+  EXPECT_NE(st.out.find("\"fmin_pct\":40,\"fmax_pct\":150,\"teeth\":2,\"model\":\"model.txt\""),
+            std::string::npos)
+      << st.out;
   d.signal(SIGTERM);
   ASSERT_EQ(d.wait_exit(10.0), 0) << d.output();
+  EXPECT_NE(d.output().find("model saved to " + (dir_ / "state" / "model.txt").string()), std::string::npos)
+      << d.output();
+  // T7's model learned in its 2.5 s and was saved to its own file at the change back.
+  const core::FnnModel t7_model = config::load_model((dir_ / "state" / "model-t7.txt").string());
+  EXPECT_GT(t7_model.learner.updates, 10u);  // few: at its FMIN most steps are not credited (not carried out)
+  // T1's model came back from its file at `tool 9` with what T1 had learned, and learned on.
+  const auto at = t9.out.find("model model.txt (");
+  ASSERT_NE(at, std::string::npos) << t9.out;
+  const std::uint64_t t1_updates_back = std::stoull(t9.out.substr(at + 17));
+  EXPECT_GT(t1_updates_back, 0u) << t9.out;
+  const core::FnnModel t1_model = config::load_model((dir_ / "state" / "model.txt").string());
+  EXPECT_GE(t1_model.learner.updates, t1_updates_back);
+  // While T7 cut, its FMIN held: a 250 N reference asks for less feed than 80 %.
+  int controlled = 0;
+  int at_fmin = 0;
+  for (const auto& r : cap.status_in_cycle_order()) {
+    const auto& m = r.msg;
+    if (m.reference_n != 250.0 || m.mode != static_cast<int8_t>(core::SupervisorMode::kControl)) continue;
+    ++controlled;
+    EXPECT_GE(m.override_cmd_pct, 80) << "cycle " << m.cycle;
+    at_fmin += m.override_cmd_pct == 80 ? 1 : 0;
+  }
+  EXPECT_GT(controlled, 1000);
+  EXPECT_GT(at_fmin, controlled / 2) << "the reference should drive T7 to its FMIN";
   // A broken table stops the start before the hardware, naming the line.
   std::ofstream(dir_ / "state" / "tools.yaml") << "tools:\n  - {number: 1, reference_n: lots}\n";
   DaemonProcess bad(args(write_config(base_config())), dir_ / "bad.log");

@@ -7,6 +7,7 @@
 #include "core/fnn_feed_controller.hpp"
 #include "daemon/daemon_config.hpp"
 #include "daemon/daemon_cycle.hpp"
+#include "daemon/model_exchange.hpp"
 #include "daemon/model_mailbox.hpp"
 #include "daemon/backend_factory.hpp"
 #include "sim/scenario.hpp"
@@ -18,11 +19,12 @@ struct EmulatedCycleRig {
       : hw(make_hw(restart_pause_s)),
         fnn(cfg.cycle.controller.fnn),
         mailbox(snapshot_like(fnn)),
+        exchange(snapshot_like(fnn)),
         telemetry(8192),
         events(1024),
         requests(16),
         cycle(cfg, daemon::CycleWiring{*hw.force, *hw.cnc, fnn, &fnn, telemetry, events, &mailbox, nullptr,
-                                       &requests}) {
+                                       &requests, &exchange}) {
     hw.force->activate();
     hw.cnc->activate();
   }
@@ -30,6 +32,7 @@ struct EmulatedCycleRig {
   daemon::Backends hw;
   core::FnnFeedController fnn;
   daemon::ModelMailbox mailbox;
+  daemon::ModelExchange exchange;  ///< a tool change's model, as daemon/tool_models.hpp offers it
   daemon::SpscChannel<daemon::TelemetryRecord> telemetry;
   daemon::SpscChannel<daemon::EventRecord> events;
   daemon::SpscChannel<control::OperatorRequest> requests;  ///< as from the control socket
@@ -42,9 +45,11 @@ struct EmulatedCycleRig {
     b.machine.restart_pause_s = restart_pause_s;
     return daemon::make_backends(b);
   }
+
+ public:
   static daemon::ModelSnapshot snapshot_like(const core::FnnFeedController& fnn) {
     const core::FnnModel m = fnn.model();
-    return daemon::ModelSnapshot{m.params, m.learner, m.covariance.at(0), 0};
+    return daemon::ModelSnapshot{m.params, m.learner, m.covariance.at(0), m.we_initial, 0, 0};
   }
 };
 
