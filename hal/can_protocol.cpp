@@ -135,6 +135,7 @@ Frame encode_status(std::uint32_t id, std::uint8_t counter, const StatusPayload&
   f.data[2] = p.applied_override_pct;
   put_u16(f.data, 3, p.actual_feed_mm_per_min);
   put_u16(f.data, 5, p.programmed_feed_mm_per_min);
+  f.data[7] = p.tool_number;
   reseal(f, kDataIdStatus);
   return f;
 }
@@ -190,7 +191,7 @@ DecodeError decode_override(const Frame& f, OverridePayload& out, std::uint8_t& 
 DecodeError decode_status(const Frame& f, StatusPayload& out, std::uint8_t& counter) noexcept {
   std::uint8_t c = 0;
   if (const DecodeError e = check_envelope(f, kDataIdStatus, c); e != DecodeError::kNone) return e;
-  if ((f.data[1] & kStatusReservedBits) || f.data[7] != 0) return DecodeError::kReserved;
+  if (f.data[1] & kStatusReservedBits) return DecodeError::kReserved;
   const std::uint16_t actual = get_u16(f.data, 3);
   const std::uint16_t programmed = get_u16(f.data, 5);
   if (f.data[2] > kOverrideMaxPct || actual > kFeedMaxMmPerMin || programmed > kFeedMaxMmPerMin) {
@@ -202,6 +203,7 @@ DecodeError decode_status(const Frame& f, StatusPayload& out, std::uint8_t& coun
   out.feed_hold = (f.data[1] & kStatusFeedHoldBit) != 0;
   out.cycle_running = (f.data[1] & kStatusCycleBit) != 0;
   out.control_accepted = (f.data[1] & kStatusAcceptedBit) != 0;
+  out.tool_number = f.data[7];
   counter = c;
   return DecodeError::kNone;
 }

@@ -76,6 +76,7 @@ struct StatusPayload {
   bool feed_hold = false;
   bool cycle_running = false;
   bool control_accepted = false;  ///< the gateway applies our override commands
+  std::uint8_t tool_number = 0;   ///< the active tool (T word) 1..255; 0 = not reported (byte 7 of gateways before it)
 };
 
 enum class NodeState : std::uint8_t { kBoot = 0, kOperational = 1, kFault = 2 };

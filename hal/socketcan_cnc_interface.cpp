@@ -134,6 +134,7 @@ std::uint32_t SocketCanCncInterface::handle_status(const can::Frame& f, std::int
   out.programmed_feed_mm_per_min = p.programmed_feed_mm_per_min;
   out.feed_hold = p.feed_hold;
   out.cycle_running = p.cycle_running;
+  out.tool_number = p.tool_number;  // 0: the gateway does not report it (unknown)
   out.t_ns = now_ns;
   control_accepted_ = p.control_accepted;
   return 0;

@@ -167,6 +167,19 @@ TEST(CanStatusFrame, DecodesGoldenBytes) {
   EXPECT_TRUE(p.control_accepted);
 }
 
+TEST(CanStatusFrame, CarriesTheToolNumberInByte7AndZeroIsNotReported) {
+  StatusPayload p;
+  std::uint8_t c = 0;
+  StatusPayload sent{87, 1234, 1500, false, true, true};
+  sent.tool_number = 7;
+  const Frame f = encode_status(0x130, 7, sent);
+  EXPECT_EQ(f.data[7], 7);
+  ASSERT_EQ(decode_status(f, p, c), DecodeError::kNone);
+  EXPECT_EQ(p.tool_number, 7);
+  ASSERT_EQ(decode_status(frame_of(0x130, kStatusGolden), p, c), DecodeError::kNone);  // byte 7 = 0
+  EXPECT_EQ(p.tool_number, 0);
+}
+
 TEST(CanStatusFrame, RejectsFeedAbove60000AndOverrideAbove254) {
   StatusPayload p;
   std::uint8_t c = 0;

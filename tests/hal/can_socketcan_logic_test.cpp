@@ -377,11 +377,14 @@ TEST_F(CncLogic, OverrideAbove254IsClampedOnTheWire) {
 }
 
 TEST_F(CncLogic, StatusFillsStateAndStaysFreshWithinTimeout) {
-  const can::Frame st = can::encode_status(0x130, 0, {93, 1100, 1200, false, true, true});
+  can::StatusPayload sp{93, 1100, 1200, false, true, true};
+  sp.tool_number = 12;
+  const can::Frame st = can::encode_status(0x130, 0, sp);
   const can::Frame hb = can::encode_heartbeat(0x720, 0, {can::NodeState::kOperational, 0x20, 0});
   std::vector<CanRxEntry> frames = {data(st), data(hb)};
   EXPECT_EQ(cnc_.process(frames, 1 * kMs, state_), Status::kOk);
   EXPECT_EQ(state_.applied_override_pct, 93);
+  EXPECT_EQ(state_.tool_number, 12);  // the tool table's key (docs/control.md)
   EXPECT_EQ(state_.actual_feed_mm_per_min, 1100.0);
   EXPECT_EQ(state_.programmed_feed_mm_per_min, 1200.0);
   EXPECT_TRUE(state_.cycle_running);

@@ -311,6 +311,7 @@ void CanBusPeer::step(std::int64_t t_ns) noexcept {
     s.feed_hold = plant_.feed_hold();
     s.cycle_running = plant_.cycle_running();
     s.control_accepted = control_accepted_;
+    s.tool_number = static_cast<std::uint8_t>(std::clamp(plant_.tool_number(), 0, 255));
     if (gw_fault && gw_fault->kind == PeerFault::kOutOfRange) s.actual_feed_mm_per_min = kOutOfRangeFeed;
     emit(PeerNode::kGateway, can::encode_status(config_.bus.status_id, status_counter_, s), t_ns);
     ++stats_.status_sent;

@@ -39,6 +39,8 @@ class PeerPlant {
   [[nodiscard]] virtual bool cycle_running() const noexcept = 0;
   /// The amplifier's input was saturated during the last millisecond.
   [[nodiscard]] virtual bool overload() const noexcept { return false; }
+  /// The active tool (T word); 0: none reported.
+  [[nodiscard]] virtual int tool_number() const noexcept { return 0; }
 };
 
 /// The simulated machine (sim::MachineModel: cutting force, Kistler 9257A,
@@ -64,6 +66,7 @@ class MachinePlant final : public PeerPlant {
   [[nodiscard]] bool feed_hold() const noexcept override { return model_.cnc().feed_hold(); }
   [[nodiscard]] bool cycle_running() const noexcept override { return model_.cnc().cycle_running(); }
   [[nodiscard]] bool overload() const noexcept override { return overload_; }
+  [[nodiscard]] int tool_number() const noexcept override { return model_.config().cnc.tool_number; }
   [[nodiscard]] const sim::MachineModel& model() const noexcept { return model_; }
 
  private:
