@@ -5,6 +5,8 @@
 #include <benchmark/benchmark.h>
 #include <fl/Headers.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -13,6 +15,9 @@
 #include <string>
 
 #include "core/combined_learner.hpp"
+#include "core/fnn_feed_controller.hpp"
+#include "core/mpc_force_controller.hpp"
+#include "core/pi_feed_controller.hpp"
 #include "core/fnn_defaults.hpp"
 #include "core/fnn_network.hpp"
 #include "core/forward_kernel.hpp"
@@ -137,6 +142,50 @@ void BM_FullClStep(benchmark::State& state) {
 }
 BENCHMARK(BM_FullClStep)->Arg(2)->Arg(3);
 
+/// One controller step (FeedController::step) of each shipped controller in
+/// closed loop with a small lagged plant (force = gain x delayed, lagged
+/// override x depth, depth steps every 1.5 s, +-1 % noise; its own cost is a
+/// few multiply-adds): the work the 8 ms controller period pays, learning
+/// and identification included. 0 fnn, 1 fuzzy, 2 pi, 3 mpc.
+void BM_ControllerStep(benchmark::State& state) {
+  std::unique_ptr<FeedController> ctl;
+  switch (state.range(0)) {
+    case 0:
+      ctl = std::make_unique<FnnFeedController>(FnnFeedControllerConfig{});
+      break;
+    case 1: {
+      FnnFeedControllerConfig c;
+      c.learning = false;
+      ctl = std::make_unique<FnnFeedController>(c);
+      break;
+    }
+    case 2:
+      ctl = std::make_unique<PiFeedController>(PiFeedControllerConfig{});
+      break;
+    default:
+      ctl = std::make_unique<MpcForceController>(MpcForceControllerConfig{});
+      break;
+  }
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> noise(-0.01, 0.01);
+  std::array<double, 4> pipe{100.0, 100.0, 100.0, 100.0};  // 32 ms dead time at 8 ms steps
+  double force = 0.0;
+  double override_pct = 100.0;
+  long k = 0;
+  for (auto _ : state) {
+    const double depth = (k / 188) % 2 == 0 ? 1.0 : 1.3;
+    const double delayed = pipe[static_cast<std::size_t>(k % 4)];
+    pipe[static_cast<std::size_t>(k % 4)] = override_pct;
+    force += 0.08 * (2.5 * delayed * depth * (1.0 + noise(rng)) - force);
+    const FeedControlOutput out = ctl->step({force, 300.0, override_pct, 0.008, true});
+    override_pct = std::clamp(out.override_pct, 10.0, 250.0);
+    benchmark::DoNotOptimize(override_pct);
+    ++k;
+  }
+  state.SetLabel(std::string(ctl->name()));
+}
+BENCHMARK(BM_ControllerStep)->DenseRange(0, 3);
+
 /// The same 49-rule system in fuzzylite.
 struct FuzzyliteSystem {
   std::unique_ptr<fl::Engine> engine = std::make_unique<fl::Engine>();
@@ -254,6 +303,11 @@ int main(int argc, char** argv) {
   const FnnNetwork net = make_network(2);
   std::printf("\nforward kernel in use: %s; RLS loops: %s\n", std::string(to_string(net.kernel())).c_str(),
               cpu_has_avx2_fma() ? "avx2-fma" : "eigen");
+  std::printf("one controller step in closed loop (CPU time; the controller period is 8 ms):\n");
+  const char* const kControllers[] = {"fnn", "fuzzy", "pi", "mpc"};
+  for (int c = 0; c < 4; ++c) {
+    std::printf("  %-6s %9.0f ns\n", kControllers[c], get(("BM_ControllerStep/" + std::to_string(c)).c_str()));
+  }
   std::printf("ratios (49 rules, CPU time):\n");
   std::printf("  fuzzylite process / cncfnn forward       = %8.1f   (goal >= 50)\n", fl / fwd);
   std::printf("  full CL step / fuzzylite process         = %8.3f   (goal < 0.5)\n", cl / fl);
