@@ -7,7 +7,8 @@
 # build-fuzz), ASan and UBSan on, beside the normal gcc build. Each target
 # starts from fuzz/corpus/TARGET and keeps what it finds in
 # BUILD/corpus/TARGET; a crash leaves BUILD/artifacts/TARGET-crash-* and makes
-# the script exit non-zero after the other targets ran.
+# the script exit non-zero after the other targets ran. Targets run one per
+# core at a time.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -36,14 +37,32 @@ cmake --build "$build" -j"$(nproc)" --target "${targets[@]/#/fuzz_}"
 
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+# One target per core at a time (each libFuzzer run is one process on one core).
+run_target() {
+  local t=$1 corpus="$build/corpus/$1"
+  mkdir -p "$corpus" "$build/artifacts"
+  local rc=0
+  "$build/fuzz/fuzz_$t" -max_total_time="$seconds" -print_final_stats=1 -timeout=10 -rss_limit_mb=2048 \
+      -artifact_prefix="$build/artifacts/$t-" "$corpus" "fuzz/corpus/$t" 2>"$build/fuzz_$t.log" || rc=$?
+  echo "$rc" >"$build/fuzz_$t.rc"
+}
+parallel=$(nproc)
+running=0
+for t in "${targets[@]}"; do
+  echo "== fuzz_$t: $seconds s"
+  run_target "$t" &
+  running=$((running + 1))
+  if [ "$running" -ge "$parallel" ]; then
+    wait -n || true
+    running=$((running - 1))
+  fi
+done
+wait
+# Reports in target order; runs went on past a crash in one target so that one report covers all five.
 failed=()
 for t in "${targets[@]}"; do
-  corpus="$build/corpus/$t"
-  mkdir -p "$corpus" "$build/artifacts"
-  echo "== fuzz_$t: $seconds s"
-  # Runs go on past a crash in one target so that one report covers all five.
-  if ! "$build/fuzz/fuzz_$t" -max_total_time="$seconds" -print_final_stats=1 -timeout=10 -rss_limit_mb=2048 \
-      -artifact_prefix="$build/artifacts/$t-" "$corpus" "fuzz/corpus/$t" 2>"$build/fuzz_$t.log"; then
+  echo "== fuzz_$t"
+  if [ "$(cat "$build/fuzz_$t.rc")" != 0 ]; then
     failed+=("$t")
     tail -60 "$build/fuzz_$t.log"
   fi
