@@ -68,3 +68,39 @@ if(CNCFNN_HAVE_LINUXCNC)
 else()
   message(STATUS "cncfnn: no linuxcnc-uspace-dev (hal.h): the LinuxCNC backend is not built")
 endif()
+
+# cncfnn_hal_comedi_logic: the `comedi` force source without comedilib
+# (config checks, raw -> N, fault mapping): always built, so its unit and
+# allocation tests run anywhere.
+add_library(cncfnn_hal_comedi_logic STATIC
+  comedi_config.cpp
+  comedi_scan_decoder.cpp
+)
+cncfnn_layer(cncfnn_hal_comedi_logic hal)
+target_link_libraries(cncfnn_hal_comedi_logic PUBLIC cncfnn_hal)
+cncfnn_set_warnings(cncfnn_hal_comedi_logic)
+
+# cncfnn_hal_comedi: the device side through comedilib (libcomedi-dev,
+# pkg-config comedilib), only where it is installed (docs/hardware.md).
+set(CNCFNN_WITH_COMEDI AUTO CACHE STRING "Build the comedi force source: AUTO (if libcomedi-dev is found), ON, OFF")
+set_property(CACHE CNCFNN_WITH_COMEDI PROPERTY STRINGS AUTO ON OFF)
+set(CNCFNN_HAVE_COMEDI OFF)
+if(NOT CNCFNN_WITH_COMEDI STREQUAL "OFF")
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(COMEDILIB IMPORTED_TARGET GLOBAL comedilib)
+  if(COMEDILIB_FOUND)
+    set(CNCFNN_HAVE_COMEDI ON)
+  elseif(CNCFNN_WITH_COMEDI STREQUAL "ON")
+    message(FATAL_ERROR "CNCFNN_WITH_COMEDI=ON but pkg-config finds no comedilib: apt-get install libcomedi-dev")
+  endif()
+endif()
+set(CNCFNN_HAVE_COMEDI ${CNCFNN_HAVE_COMEDI} PARENT_SCOPE)
+if(CNCFNN_HAVE_COMEDI)
+  message(STATUS "cncfnn: comedi force source built (comedilib ${COMEDILIB_VERSION})")
+  add_library(cncfnn_hal_comedi STATIC comedi_device.cpp comedi_force_source.cpp)
+  cncfnn_layer(cncfnn_hal_comedi hal)
+  target_link_libraries(cncfnn_hal_comedi PUBLIC cncfnn_hal_comedi_logic PRIVATE PkgConfig::COMEDILIB)
+  cncfnn_set_warnings(cncfnn_hal_comedi)
+else()
+  message(STATUS "cncfnn: no libcomedi-dev (pkg-config comedilib): the comedi force source is not built")
+endif()

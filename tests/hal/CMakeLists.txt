@@ -41,3 +41,18 @@ else()
            COMMAND sh -c "echo 'SKIPPED: LinuxCNC is not installed (built without linuxcnc-uspace-dev: apt-get install linuxcnc-uspace linuxcnc-uspace-dev, then re-run cmake)'; exit 77")
   set_tests_properties(linuxcnc_integration PROPERTIES LABELS "integration;linuxcnc" SKIP_RETURN_CODE 77)
 endif()
+
+# The `comedi` force source: config messages, raw -> N and fault mapping
+# without a device (unit); against comedi_test in the VM: tests/hil.
+cncfnn_add_test(test_comedi_config SOURCES comedi_config_test.cpp LIBS cncfnn_hal_comedi_logic cncfnn_daemon_config)
+cncfnn_add_test(test_comedi_scan_decoder
+  SOURCES comedi_scan_decoder_test.cpp $<TARGET_OBJECTS:cncfnn_alloc_lock_counter>
+  LIBS cncfnn_hal_comedi_logic ${CMAKE_DL_LIBS}
+  SKIP_UNDER thread REASON "its pthread lock interposers hide every lock from TSan, which would then report false races")
+if(TARGET test_comedi_scan_decoder)
+  set_target_properties(test_comedi_scan_decoder PROPERTIES ENABLE_EXPORTS ON)
+endif()
+if(CNCFNN_HAVE_COMEDI)
+  cncfnn_add_test(test_comedi_comedilib_agreement SOURCES comedi_comedilib_agreement_test.cpp
+    LIBS cncfnn_hal_comedi_logic PkgConfig::COMEDILIB)
+endif()
