@@ -61,17 +61,22 @@ cncfnn_set_warnings(cncfnn_daemon_service)
 # Config structs and their strict loader.
 add_library(cncfnn_daemon_config STATIC daemon_config.cpp)
 cncfnn_layer(cncfnn_daemon_config daemon)
-target_link_libraries(cncfnn_daemon_config PUBLIC cncfnn_control_schema cncfnn_config cncfnn_core cncfnn_hal cncfnn_hal_socketcan cncfnn_hal_linuxcnc_logic cncfnn_sim_backends)
+target_link_libraries(cncfnn_daemon_config PUBLIC cncfnn_control_schema cncfnn_config cncfnn_core cncfnn_hal cncfnn_hal_socketcan cncfnn_hal_linuxcnc_logic cncfnn_hal_comedi_logic cncfnn_sim_backends)
 cncfnn_set_warnings(cncfnn_daemon_config)
 
 # The one place a backend is chosen (simulated or SocketCAN).
 add_library(cncfnn_daemon_backends STATIC backend_factory.cpp)
 cncfnn_layer(cncfnn_daemon_backends daemon)
-target_link_libraries(cncfnn_daemon_backends PUBLIC cncfnn_hal_socketcan cncfnn_hal_linuxcnc_logic cncfnn_sim_backends)
+target_link_libraries(cncfnn_daemon_backends PUBLIC cncfnn_hal_socketcan cncfnn_hal_linuxcnc_logic cncfnn_hal_comedi_logic cncfnn_sim_backends)
 # The LinuxCNC HAL component where linuxcnc-uspace-dev was found (hal/CMakeLists.txt).
 if(CNCFNN_HAVE_LINUXCNC)
   target_link_libraries(cncfnn_daemon_backends PUBLIC cncfnn_hal_linuxcnc)
   target_compile_definitions(cncfnn_daemon_backends PRIVATE CNCFNN_HAVE_LINUXCNC=1)
+endif()
+# The comedi force source where libcomedi-dev was found (hal/CMakeLists.txt).
+if(CNCFNN_HAVE_COMEDI)
+  target_link_libraries(cncfnn_daemon_backends PUBLIC cncfnn_hal_comedi)
+  target_compile_definitions(cncfnn_daemon_backends PRIVATE CNCFNN_HAVE_COMEDI=1)
 endif()
 cncfnn_set_warnings(cncfnn_daemon_backends)
 

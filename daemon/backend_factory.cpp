@@ -7,6 +7,9 @@
 #ifdef CNCFNN_HAVE_LINUXCNC
 #include "hal/linuxcnc_hal_component.hpp"
 #endif
+#ifdef CNCFNN_HAVE_COMEDI
+#include "hal/comedi_force_source.hpp"
+#endif
 
 #include <stdexcept>
 
@@ -36,6 +39,17 @@ Backends make_backends(const BackendConfig& config) {
                         [&](const SocketCanForceConfig& c) {
                           b.force = std::make_unique<hal::SocketCanForceSource>(c.can);
                           b.force_name = "socketcan";
+                        },
+                        [&](const ComediForceConfig& c) {
+#ifdef CNCFNN_HAVE_COMEDI
+                          b.force = std::make_unique<hal::ComediForceSource>(c.comedi);
+                          b.force_name = "comedi";
+#else
+                          (void)c;
+                          throw std::runtime_error(
+                              "hal.force_source = comedi: this cncfnnd was built without the comedi force source "
+                              "(libcomedi-dev was not found at build time; docs/hardware.md)");
+#endif
                         }},
              config.force);
   std::visit(Overloaded{[&](const SimFanucConfig&) {

@@ -11,6 +11,7 @@
 #include "sim/embedded_machine.hpp"
 #include "sim/emulated_force_source.hpp"
 #include "hal/force_source.hpp"
+#include "hal/comedi_config.hpp"
 #include "hal/linuxcnc_config.hpp"
 #include "hal/socketcan_config.hpp"
 
@@ -31,7 +32,12 @@ struct LinuxCncCncConfig {
   hal::LinuxCncConfig linuxcnc;
 };
 
-using ForceSourceConfig = std::variant<sim::EmulatedForceConfig, SocketCanForceConfig>;
+/// `comedi`: a DAQ card's analog inputs (docs/hardware.md).
+struct ComediForceConfig {
+  hal::ComediConfig comedi;
+};
+
+using ForceSourceConfig = std::variant<sim::EmulatedForceConfig, SocketCanForceConfig, ComediForceConfig>;
 using CncConfig = std::variant<SimFanucConfig, SocketCanCncConfig, LinuxCncCncConfig>;
 
 struct BackendConfig {

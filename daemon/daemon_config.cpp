@@ -55,6 +55,26 @@ void linuxcnc_schema(SchemaVisitor& v, hal::LinuxCncConfig& k) {
         k.linear_units, {{"mm", hal::linuxcnc::LinearUnits::kMm}, {"inch", hal::linuxcnc::LinearUnits::kInch}});
 }
 
+void comedi_schema(SchemaVisitor& v, hal::ComediConfig& k) {
+  field(v, {"device", "", "comedi device file (docs/hardware.md)"}, k.device);
+  field(v, {"subdevice", "", "analog input subdevice; -1 = the first AI subdevice"}, k.subdevice, -1, 255);
+  field(v, {"channel_x", "", "AI channel of the x force; -1 = not wired (0 N)"}, k.channel[0], -1, 255);
+  field(v, {"channel_y", "", "AI channel of the y force; -1 = not wired (0 N)"}, k.channel[1], -1, 255);
+  field(v, {"channel_z", "", "AI channel of the z force; -1 = not wired (0 N)"}, k.channel[2], -1, 255);
+  field(v, {"range", "", "range index of the channels (comedi_board_info lists them)"}, k.range, 0, 255);
+  field(v, {"aref", "", "analog reference"}, k.aref,
+        {{"ground", hal::ComediAnalogRef::kGround}, {"common", hal::ComediAnalogRef::kCommon},
+         {"diff", hal::ComediAnalogRef::kDiff}});
+  field(v, {"n_per_v_x", "N/V", "amplifier scale of x (sign turns the axis)"}, k.n_per_v[0], Range::closed(-1e6, 1e6));
+  field(v, {"n_per_v_y", "N/V", "amplifier scale of y (sign turns the axis)"}, k.n_per_v[1], Range::closed(-1e6, 1e6));
+  field(v, {"n_per_v_z", "N/V", "amplifier scale of z (sign turns the axis)"}, k.n_per_v[2], Range::closed(-1e6, 1e6));
+  field(v, {"scan_rate_hz", "Hz", "scans of all channels per second (TRIG_TIMER)"}, k.scan_rate_hz,
+        Range::closed(10.0, 200'000.0));
+  field(v, {"stale_timeout_us", "us", "no new scan this long: stale"}, k.stale_timeout_us, 500, 1'000'000);
+  field(v, {"buffer_kib", "KiB", "kernel acquisition buffer; 0 = the driver's default"}, k.buffer_kib, 0, 65'536);
+  field(v, {"calibration", "", "use comedilib's calibration where the device has one"}, k.calibration);
+}
+
 std::string faults_yaml(const sim::EmulatedForceConfig& c) {
   static constexpr const char* kNames[] = {"stale", "flatline", "rail", "wrong_channel", "nan", "force_scale"};
   if (c.fault_count == 0) return " []";
@@ -124,11 +144,12 @@ void daemon_schema(SchemaVisitor& v, DaemonConfig& c) {
   section(v, "rt", "real-time scheduling (docs/rt-guide.md)", [&] { rt_schema(v, c.rt); });
   section(v, "hal", "", [&] {
     field(v, {"force_source", "", "where the force comes from"}, c.hal.force_source,
-          {{"emulated", ForceBackend::kEmulated}, {"socketcan", ForceBackend::kSocketCan}});
+          {{"emulated", ForceBackend::kEmulated}, {"socketcan", ForceBackend::kSocketCan}, {"comedi", ForceBackend::kComedi}});
     field(v, {"cnc", "", "where the override goes"}, c.hal.cnc,
           {{"sim_fanuc", CncBackend::kSimFanuc}, {"socketcan", CncBackend::kSocketCan}, {"linuxcnc", CncBackend::kLinuxCnc}});
     section(v, "can", "the socketcan backends", [&] { can_schema(v, c.hal.can); });
     section(v, "linuxcnc", "the linuxcnc CNC backend", [&] { linuxcnc_schema(v, c.hal.linuxcnc); });
+    section(v, "comedi", "the comedi force source (docs/hardware.md)", [&] { comedi_schema(v, c.hal.comedi); });
   });
   section(v, "simulation", "the machine behind the emulated and sim_fanuc backends",
           [&] { simulation_schema(v, c.simulation); });
@@ -181,6 +202,9 @@ DaemonConfig read_all(config::YamlReader& reader) {
     for (const auto& problem : hal::validate(c.hal.linuxcnc, "hal.linuxcnc")) {
       control::fail_at_key(*lc, problem, "hal.linuxcnc.");
     }
+  }
+  if (auto cm = node({"hal", "comedi"})) {
+    for (const auto& problem : hal::validate(c.hal.comedi, "hal.comedi")) control::fail_at_key(*cm, problem, "hal.comedi.");
   }
   if (c.state.model_file.find('/') != std::string::npos) {
     if (auto st = node({"state"})) st->fail("model_file", "must be a file name, not a path");

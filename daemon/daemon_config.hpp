@@ -14,18 +14,20 @@
 #include "control/control_cycle_config.hpp"
 #include "daemon/rt_setup.hpp"
 #include "sim/emulated_force_source.hpp"
+#include "hal/comedi_config.hpp"
 #include "hal/linuxcnc_config.hpp"
 #include "hal/socketcan_config.hpp"
 
 namespace cncfnn::daemon {
 
-enum class ForceBackend : std::uint8_t { kEmulated, kSocketCan };
+enum class ForceBackend : std::uint8_t { kEmulated, kSocketCan, kComedi };
 enum class CncBackend : std::uint8_t { kSimFanuc, kSocketCan, kLinuxCnc };
 struct HalConfig {
   ForceBackend force_source = ForceBackend::kEmulated;
   CncBackend cnc = CncBackend::kSimFanuc;
   hal::SocketCanConfig can;  ///< used by the socketcan backends
   hal::LinuxCncConfig linuxcnc;  ///< used by the linuxcnc CNC backend (docs/linuxcnc.md)
+  hal::ComediConfig comedi;  ///< used by the comedi force source (docs/hardware.md)
 };
 
 /// The embedded machine behind the `emulated` and `sim_fanuc` backends.

@@ -18,6 +18,8 @@ BackendConfig backend_config(const DaemonConfig& c) {
   BackendConfig b;
   if (c.hal.force_source == ForceBackend::kSocketCan) {
     b.force = SocketCanForceConfig{c.hal.can};
+  } else if (c.hal.force_source == ForceBackend::kComedi) {
+    b.force = ComediForceConfig{c.hal.comedi};
   } else {
     b.force = c.simulation.injection;
   }
@@ -29,7 +31,7 @@ BackendConfig backend_config(const DaemonConfig& c) {
     b.cnc = SimFanucConfig{};
   }
   // No simulated side: no machine to load or match.
-  if (c.hal.force_source == ForceBackend::kSocketCan && c.hal.cnc != CncBackend::kSimFanuc) return b;
+  if (c.hal.force_source != ForceBackend::kEmulated && c.hal.cnc != CncBackend::kSimFanuc) return b;
   const sim::Scenario scenario =
       c.simulation.scenario == "default" ? sim::default_scenario() : sim::load_scenario(c.simulation.scenario);
   b.machine.machine = scenario.machine;
