@@ -155,18 +155,15 @@ ComediScanLayout ComediDevice::open(const ComediConfig& c) {
   }
 
   // The command the driver accepts: comedi_command_test may adjust the period.
-  comedi_cmd cmd{};
-  const auto period_ns = static_cast<unsigned>(std::lround(1e9 / c.scan_rate_hz));
-  if (comedi_get_cmd_generic_timed(dev, subdevice_, &cmd, chanlist_len_, period_ns) < 0) {
-    fail(where + sub + " cannot scan on a timer: " + comedi_error());
+  comedi_cmd mask{};
+  if (comedi_get_cmd_src_mask(dev, subdevice_, &mask) < 0 || (mask.scan_begin_src & TRIG_TIMER) == 0 ||
+      (mask.stop_src & TRIG_NONE) == 0) {
+    fail(where + sub + " cannot stream timed scans (scan_begin TRIG_TIMER, stop TRIG_NONE)");
   }
-  cmd.chanlist = chanlist_.data();
-  cmd.chanlist_len = chanlist_len_;
-  cmd.scan_end_arg = chanlist_len_;
-  cmd.start_src = TRIG_NOW;
-  cmd.start_arg = 0;
-  cmd.stop_src = TRIG_NONE;
-  cmd.stop_arg = 0;
+  // Within a scan: convert as fast as the board can (TRIG_TIMER at its minimum), or all at once.
+  convert_src_ = (mask.convert_src & TRIG_TIMER) != 0 ? TRIG_TIMER : TRIG_NOW;
+  scan_period_ns_ = static_cast<unsigned>(std::lround(1e9 / c.scan_rate_hz));
+  comedi_cmd cmd = command();
   int test = 0;
   for (int i = 0; i < 3 && (test = comedi_command_test(dev, &cmd)) > 0 && test != 3; ++i) {
   }
@@ -195,23 +192,31 @@ ComediScanLayout ComediDevice::open(const ComediConfig& c) {
   return layout;
 }
 
+comedi_cmd ComediDevice::command() {
+  comedi_cmd cmd{};
+  cmd.subdev = subdevice_;
+  cmd.flags = 0;
+  cmd.start_src = TRIG_NOW;
+  cmd.start_arg = 0;
+  cmd.scan_begin_src = TRIG_TIMER;
+  cmd.scan_begin_arg = scan_period_ns_;
+  cmd.convert_src = convert_src_;
+  cmd.convert_arg = 0;  // TRIG_TIMER: raised to the board's fastest by comedi_command_test
+  cmd.scan_end_src = TRIG_COUNT;
+  cmd.scan_end_arg = chanlist_len_;
+  cmd.stop_src = TRIG_NONE;
+  cmd.stop_arg = 0;
+  cmd.chanlist = chanlist_.data();
+  cmd.chanlist_len = chanlist_len_;
+  return cmd;
+}
+
 void ComediDevice::start() {
   if (dev_ == nullptr) throw std::runtime_error("comedi force source: start() before open()");
   comedi_t* dev = as_comedi(dev_);
   comedi_cancel(dev, subdevice_);  // a command of a previous activation, and its buffered scans
-  comedi_cmd cmd{};
-  if (comedi_get_cmd_generic_timed(dev, subdevice_, &cmd, chanlist_len_, scan_period_ns_) < 0) {
-    throw std::runtime_error("comedi force source: comedi_get_cmd_generic_timed: " + comedi_error());
-  }
-  cmd.chanlist = chanlist_.data();
-  cmd.chanlist_len = chanlist_len_;
-  cmd.scan_end_arg = chanlist_len_;
-  cmd.start_src = TRIG_NOW;
-  cmd.start_arg = 0;
-  cmd.stop_src = TRIG_NONE;
-  cmd.stop_arg = 0;
-  cmd.scan_begin_arg = scan_period_ns_;
-  if (comedi_command(dev, &cmd) < 0) {
+  comedi_cmd cmd = command();
+  if (comedi_command_test(dev, &cmd) != 0 || comedi_command(dev, &cmd) < 0) {
     throw std::runtime_error("comedi force source: comedi_command on subdevice " + std::to_string(subdevice_) +
                              " failed: " + comedi_error());
   }

@@ -14,6 +14,8 @@
 #include "hal/comedi_config.hpp"
 #include "hal/comedi_scan_decoder.hpp"
 
+struct comedi_cmd_struct;  // comedilib's comedi_cmd
+
 namespace cncfnn::hal {
 
 class ComediDevice {
@@ -40,6 +42,8 @@ class ComediDevice {
 
  private:
   void close() noexcept;
+  /// The streaming command of this configuration (comedi_cmd; the struct is comedilib's).
+  ::comedi_cmd_struct command();
 
   void* dev_ = nullptr;  // comedi_t*, kept opaque so that comedilib.h stays in the .cpp
   int fd_ = -1;
@@ -47,6 +51,7 @@ class ComediDevice {
   std::array<unsigned, kComediAxes> chanlist_{};
   unsigned chanlist_len_ = 0;
   unsigned scan_period_ns_ = 0;
+  unsigned convert_src_ = 0;
   std::string description_;
 };
 

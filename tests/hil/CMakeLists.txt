@@ -53,3 +53,32 @@ target_compile_definitions(hil_daemon_canpeer PRIVATE CNCFNN_SOURCE_DIR="${PROJE
 add_dependencies(hil_daemon_canpeer cncfnnd cncfnn-canpeer)
 cncfnn_set_warnings(hil_daemon_canpeer)
 cncfnn_add_hil_test(hil.daemon $<TARGET_FILE:hil_daemon_canpeer>)
+
+# cncfnnd on the comedi force source against the kernel's comedi_test device
+# (the VM loads the module with these options): the waveform it reports, and
+# an overrun and a removed device each reaching the safe state.
+if(CNCFNN_HAVE_COMEDI)
+  set(comedi_test_amplitude_uv 4000000)
+  set(comedi_test_period_us 200000)
+  add_executable(hil_comedi_daemon comedi_daemon_test.cpp)
+  target_link_libraries(hil_comedi_daemon PRIVATE cncfnn_daemon_config cncfnn_core cncfnn_lcmtypes Threads::Threads
+                        GTest::gtest_main)
+  cncfnn_layer(hil_comedi_daemon tests)
+  target_compile_definitions(hil_comedi_daemon PRIVATE CNCFNN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             CNCFNND_PATH="$<TARGET_FILE:cncfnnd>"
+                             CNCFNN_COMEDI_TEST_AMPLITUDE_UV=${comedi_test_amplitude_uv}.0
+                             CNCFNN_COMEDI_TEST_PERIOD_US=${comedi_test_period_us}.0)
+  add_dependencies(hil_comedi_daemon cncfnnd)
+  cncfnn_set_warnings(hil_comedi_daemon)
+  add_test(NAME hil.comedi
+           COMMAND ${CNCFNN_HIL_RUNNER} --timeout 240
+                   --module "comedi_test amplitude=${comedi_test_amplitude_uv} period=${comedi_test_period_us}"
+                   -- $<TARGET_FILE:hil_comedi_daemon>
+           WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+  set_tests_properties(hil.comedi PROPERTIES LABELS hil TIMEOUT 600 SKIP_RETURN_CODE 77
+                       RESOURCE_LOCK cncfnn_hil_vm)
+else()
+  add_test(NAME hil.comedi
+           COMMAND sh -c "echo 'SKIPPED: built without libcomedi-dev (apt-get install libcomedi-dev, then re-run cmake)'; exit 77")
+  set_tests_properties(hil.comedi PROPERTIES LABELS hil SKIP_RETURN_CODE 77)
+endif()

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Runs a command where vcan works and returns its exit status.
 #
-#   run-in-vm.sh [--env NAME]... [--vcan IFACE]... [--timeout SECONDS] -- COMMAND [ARG]...
+#   run-in-vm.sh [--env NAME]... [--vcan IFACE]... [--module "NAME [PARAM=VALUE]..."]...
+#                [--timeout SECONDS] -- COMMAND [ARG]...
 #
 # On a host whose kernel has CAN it runs COMMAND directly in a throw-away network
 # namespace (unshare -n) with vcan0 up. Otherwise (no CONFIG_CAN, no KVM, as on
@@ -9,6 +10,9 @@
 # Debian's own kernel, which ships can, can-raw and vcan as modules; the host's
 # root is mounted read-only with a tmpfs overlay, so host-built binaries run at
 # their host paths, in the current directory. See docs/can-protocol.md (HIL).
+# --module loads one more module of that kernel (with its dependencies and
+# parameters) before COMMAND, e.g. --module "comedi_test amplitude=4000000";
+# it needs the VM, so a host with CAN runs such a command in the VM as well.
 #
 # Environment:
 #   CNCFNN_HIL_SKIP=1      skip (prints that it skipped, exit 77); nothing else skips
@@ -21,7 +25,7 @@ set -euo pipefail
 
 readonly kInfraRc=125
 readonly kSkipRc=77
-readonly kWanted_modules="can can-raw vcan virtio_pci 9pnet_virtio 9p overlay"
+readonly kBase_modules="can can-raw vcan virtio_pci 9pnet_virtio 9p overlay"
 
 say() { printf 'hil: %s\n' "$*" >&2; }
 die_infra() {
@@ -36,14 +40,16 @@ shq() { printf "'%s'" "$(printf '%s' "$1" | sed "s/'/'\\\\''/g")"; }
 
 envs=(PATH HOME LANG TERM GTEST_COLOR GTEST_FILTER GTEST_OUTPUT CNCFNN_HIL_OUT CNCFNN_HIL_RUN_MODE)
 vcans=()
+extra_modules=()  # "NAME [PARAM=VALUE]..." each
 timeout_s=300
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --env) envs+=("$2"); shift 2 ;;
     --vcan) vcans+=("$2"); shift 2 ;;
+    --module) extra_modules+=("$2"); shift 2 ;;
     --timeout) timeout_s="$2"; shift 2 ;;
     --) shift; break ;;
-    *) echo "run-in-vm.sh: unknown option '$1' (usage: [--env N] [--vcan IF] [--timeout S] -- CMD...)" >&2
+    *) echo "run-in-vm.sh: unknown option '$1' (usage: [--env N] [--vcan IF] [--module "M [P=V]..."] [--timeout S] -- CMD...)" >&2
        exit 2 ;;
   esac
 done
@@ -77,7 +83,7 @@ run_on_host() {
   exit "$rc"
 }
 
-if [[ "$mode" == host ]] || { [[ "$mode" == auto ]] && host_has_can; }; then
+if [[ ${#extra_modules[@]} -eq 0 ]] && { [[ "$mode" == host ]] || { [[ "$mode" == auto ]] && host_has_can; }; }; then
   run_on_host "$@"
 fi
 
@@ -111,8 +117,16 @@ if [[ -z "$pkg" ]]; then
   [[ -n "$pkg" ]] || die_infra "apt-cache knows no linux-image-amd64 and nothing is cached in $cache"
 fi
 kdir="$cache/$pkg"
+extra_names=""
+for m in "${extra_modules[@]}"; do extra_names+=" ${m%% *}"; done
+# The cache keeps every module any run asked for (a new one re-prepares it once).
+wanted_modules="$kBase_modules$extra_names"
+if [[ -f "$kdir/modules.wanted" ]]; then
+  wanted_modules="$(cat "$kdir/modules.wanted") $extra_names"
+fi
+wanted_modules=$(printf '%s\n' $wanted_modules | awk '!seen[$0]++' | tr '\n' ' ')
 
-resolve_modules() {  # prints module names, dependencies first
+resolve_modules() {  # $1 = module tree, $2 = names: prints them with dependencies, dependencies first
   local mroot="$1" seen="" order=""
   visit() {
     local m="$1" f deps d
@@ -124,7 +138,7 @@ resolve_modules() {  # prints module names, dependencies first
     for d in $deps; do visit "$d"; done
     order="$order $m"
   }
-  for m in $kWanted_modules; do visit "$m"; done
+  for m in $2; do visit "$m"; done
   echo "$order"
 }
 
@@ -141,12 +155,14 @@ prepare_kernel() {
   cp "$work"/x/boot/vmlinuz-* "$work/k/vmlinuz"
   local mroot order m f
   mroot=$(ls -d "$work"/x/lib/modules/*)
-  order=$(resolve_modules "$mroot") || die_infra "resolving the modules of $pkg failed"
+  order=$(resolve_modules "$mroot" "$wanted_modules") || die_infra "resolving the modules of $pkg failed"
   for m in $order; do
     f=$(find "$mroot" -name "$m.ko" -o -name "$m.ko.xz" | head -n 1)
     case "$f" in *.xz) xz -dc "$f" >"$work/k/modules/$m.ko" ;; *) cp "$f" "$work/k/modules/$m.ko" ;; esac
   done
-  echo "$order" >"$work/k/modules.order"
+  echo "$wanted_modules" >"$work/k/modules.wanted"
+  # The base set's load order, as runners before --module read it from a shared cache.
+  resolve_modules "$mroot" "$kBase_modules" >"$work/k/modules.order" || die_infra "resolving the base modules failed"
   # The uncompressed kernel boots about 3 s faster under TCG (PVH entry point).
   local off
   off=$(LC_ALL=C grep -obUaP '\xFD7zXZ\x00' "$work/k/vmlinuz" | head -n 1 | cut -d: -f1 || true)
@@ -167,13 +183,20 @@ prepare_kernel() {
 }
 
 # (not "|| prepare_kernel": errexit does not apply inside a function on the left of ||)
-if [[ ! -f "$kdir/.complete" ]]; then prepare_kernel; fi
+needs_prepare() {
+  [[ -f "$kdir/.complete" && -f "$kdir/modules.wanted" ]] || return 0
+  local m
+  for m in $wanted_modules; do [[ -f "$kdir/modules/$m.ko" ]] || return 0; done
+  return 1
+}
+if needs_prepare; then prepare_kernel; fi
 # Keep only the current kernel in the cache.
 for old in "$cache"/linux-image-*; do [[ "$old" == "$kdir" ]] || rm -rf "$old"; done
 flock -u 9
 
 kernel="$kdir/vmlinuz"
 [[ -f "$kdir/vmlinux" ]] && kernel="$kdir/vmlinux"
+run_order=$(resolve_modules "$kdir/modules" "$kBase_modules$extra_names") || die_infra "resolving this run's modules failed"
 
 # ---------------------------------------------------------------- one VM run
 write_init() {  # $1 = initramfs root, $2 = nonce, $3 = out dir
@@ -186,7 +209,7 @@ mount -t proc proc /proc
 mount -t sysfs sys /sys
 mount -t devtmpfs dev /dev
 infra() { echo "CNCFNN-HIL-INFRA-$2 \$*"; poweroff -f; sleep 60; }
-for m in \$(cat /modules.order); do insmod /modules/\$m.ko || infra "insmod \$m failed"; done
+while read -r m params; do insmod /modules/\$m.ko \$params || infra "insmod \$m \$params failed"; done < /modules.order
 mkdir -p /host /rw /newroot
 mount -t 9p -o trans=virtio,version=9p2000.L,msize=512000,ro hostroot /host || infra "9p mount of / failed"
 mount -t tmpfs -o size=512m tmpfs /rw
@@ -241,8 +264,15 @@ boot_once() {  # sets run_rc (command status) or returns 1 on infrastructure fai
   out="$tmp/out"
   mkdir -p "$tmp/root"/{bin,proc,sys,dev,modules} "$out"
   cp "$busybox_bin" "$tmp/root/bin/busybox"
-  cp "$kdir"/modules/*.ko "$tmp/root/modules/"
-  cp "$kdir/modules.order" "$tmp/root/modules.order"
+  # This run's modules only, dependencies first, each line "name [params]".
+  local m line
+  : >"$tmp/root/modules.order"
+  for m in $run_order; do
+    cp "$kdir/modules/$m.ko" "$tmp/root/modules/"
+    line=$m
+    for e in "${extra_modules[@]}"; do [[ "${e%% *}" == "$m" && "$e" == *" "* ]] && line="$m ${e#* }"; done
+    echo "$line" >>"$tmp/root/modules.order"
+  done
   printf '%s\n' "${vcans[@]}" >"$tmp/root/vcans"
   write_init "$tmp/root" "$nonce" "$out"
   CNCFNN_HIL_OUT="$out" CNCFNN_HIL_RUN_MODE=vm write_run_script "$tmp/root/run.sh"
