@@ -156,24 +156,47 @@ ComediScanLayout ComediDevice::open(const ComediConfig& c) {
 
   // The command the driver accepts: comedi_command_test may adjust the period.
   comedi_cmd mask{};
-  if (comedi_get_cmd_src_mask(dev, subdevice_, &mask) < 0 || (mask.scan_begin_src & TRIG_TIMER) == 0 ||
-      (mask.stop_src & TRIG_NONE) == 0) {
-    fail(where + sub + " cannot stream timed scans (scan_begin TRIG_TIMER, stop TRIG_NONE)");
+  if (comedi_get_cmd_src_mask(dev, subdevice_, &mask) < 0 || (mask.stop_src & TRIG_NONE) == 0) {
+    fail(where + sub + " cannot stream without end (stop TRIG_NONE)");
   }
-  // Within a scan: convert as fast as the board can (TRIG_TIMER at its minimum), or all at once.
-  convert_src_ = (mask.convert_src & TRIG_TIMER) != 0 ? TRIG_TIMER : TRIG_NOW;
-  scan_period_ns_ = static_cast<unsigned>(std::lround(1e9 / c.scan_rate_hz));
+  const auto period_ns = static_cast<unsigned>(std::lround(1e9 / c.scan_rate_hz));
+  if ((mask.scan_begin_src & TRIG_TIMER) != 0) {
+    // A scan every period; within it convert as fast as the board can (TRIG_TIMER at its minimum), or at once.
+    scan_begin_src_ = TRIG_TIMER;
+    convert_src_ = (mask.convert_src & TRIG_TIMER) != 0 ? TRIG_TIMER : TRIG_NOW;
+    scan_period_ns_ = period_ns;
+    convert_ns_ = 0;
+  } else if ((mask.scan_begin_src & TRIG_FOLLOW) != 0 && (mask.convert_src & TRIG_TIMER) != 0) {
+    // Boards without a scan timer (pcl818): conversions evenly spaced, scans back to back.
+    scan_begin_src_ = TRIG_FOLLOW;
+    convert_src_ = TRIG_TIMER;
+    scan_period_ns_ = 0;
+    convert_ns_ = period_ns / chanlist_len_;
+  } else {
+    fail(where + sub + " cannot stream timed scans (neither scan_begin TRIG_TIMER nor TRIG_FOLLOW with convert TRIG_TIMER)");
+  }
   comedi_cmd cmd = command();
   int test = 0;
   for (int i = 0; i < 3 && (test = comedi_command_test(dev, &cmd)) > 0 && test != 3; ++i) {
   }
-  if (test != 0 || cmd.scan_begin_src != TRIG_TIMER || cmd.stop_src != TRIG_NONE) {
+  if (test != 0 || cmd.scan_begin_src != scan_begin_src_ || cmd.stop_src != TRIG_NONE) {
+    if (test == 5) {
+      fail("hal.comedi.channel_x/y/z: " + sub +
+           " refuses this channel list (comedi_command_test step 5; pcl818 takes only consecutive channels, "
+           "e.g. 0, 1, 2)");
+    }
     fail("hal.comedi.scan_rate_hz = " + fmt(c.scan_rate_hz) + ": " + sub +
          " does not accept a timed streaming command for these channels (comedi_command_test returned " +
          std::to_string(test) + ")");
   }
-  scan_period_ns_ = cmd.scan_begin_arg;
-  layout.scan_period_ns = cmd.scan_begin_arg;
+  // What the driver made of the period (rounded to its clock).
+  if (scan_begin_src_ == TRIG_TIMER) {
+    scan_period_ns_ = cmd.scan_begin_arg;
+    layout.scan_period_ns = cmd.scan_begin_arg;
+  } else {
+    convert_ns_ = cmd.convert_arg;
+    layout.scan_period_ns = static_cast<std::int64_t>(cmd.convert_arg) * chanlist_len_;
+  }
   layout.stale_timeout_ns = c.stale_timeout_us * 1000;
 
   fd_ = comedi_fileno(dev);
@@ -187,8 +210,9 @@ ComediScanLayout ComediDevice::open(const ComediConfig& c) {
   description_ = std::string(comedi_get_driver_name(dev)) + " " + comedi_get_board_name(dev) + ", " + sub +
                  ", range " + std::to_string(c.range) +
                  (r ? " [" + fmt(r->min) + ", " + fmt(r->max) + "] V" : std::string()) + ", " +
-                 std::to_string(chanlist_len_) + " channels, scan period " + std::to_string(scan_period_ns_) +
-                 " ns, " + kind;
+                 std::to_string(chanlist_len_) + " channels, scan period " + std::to_string(layout.scan_period_ns) +
+                 " ns (" + (scan_begin_src_ == TRIG_TIMER ? "scan timer" : "conversion timer, scans back to back") +
+                 "), " + kind;
   return layout;
 }
 
@@ -198,10 +222,10 @@ comedi_cmd ComediDevice::command() {
   cmd.flags = 0;
   cmd.start_src = TRIG_NOW;
   cmd.start_arg = 0;
-  cmd.scan_begin_src = TRIG_TIMER;
-  cmd.scan_begin_arg = scan_period_ns_;
+  cmd.scan_begin_src = scan_begin_src_;
+  cmd.scan_begin_arg = scan_period_ns_;  // TRIG_FOLLOW: 0
   cmd.convert_src = convert_src_;
-  cmd.convert_arg = 0;  // TRIG_TIMER: raised to the board's fastest by comedi_command_test
+  cmd.convert_arg = convert_ns_;  // 0 with a scan timer: raised to the board's fastest by comedi_command_test
   cmd.scan_end_src = TRIG_COUNT;
   cmd.scan_end_arg = chanlist_len_;
   cmd.stop_src = TRIG_NONE;

@@ -1,7 +1,9 @@
 #pragma once
 // One comedi analog input subdevice through comedilib: opened and queried at
 // configure() (channels, range, calibration, buffer), a streaming command
-// (TRIG_NOW start, TRIG_TIMER scans, TRIG_NONE stop) at start(), and
+// (TRIG_NOW start, TRIG_TIMER scans, TRIG_NONE stop; on boards without a
+// scan timer, such as pcl818, TRIG_FOLLOW scans of TRIG_TIMER conversions
+// spaced period / channels) at start(), and
 // non-blocking reads of the device fd. Only built with comedilib
 // (CNCFNN_HAVE_COMEDI).
 
@@ -50,8 +52,10 @@ class ComediDevice {
   unsigned subdevice_ = 0;
   std::array<unsigned, kComediAxes> chanlist_{};
   unsigned chanlist_len_ = 0;
-  unsigned scan_period_ns_ = 0;
+  unsigned scan_begin_src_ = 0;  // TRIG_TIMER, or TRIG_FOLLOW on boards without a scan timer
+  unsigned scan_period_ns_ = 0;  // scan_begin_arg
   unsigned convert_src_ = 0;
+  unsigned convert_ns_ = 0;      // convert_arg
   std::string description_;
 };
 

@@ -22,6 +22,7 @@ packages=(
   gnuplot-nox
   qemu-system-x86 busybox-static cpio kmod xz-utils zstd
   linuxcnc-uspace linuxcnc-uspace-dev  # the linuxcnc CNC backend and its integration test (docs/linuxcnc.md)
+  libcomedi-dev  # the comedi force source; its HIL test uses comedi_config's package libcomedi0 (docs/hardware.md)
 )
 
 SUDO=""

@@ -205,7 +205,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"bad_enum", "controller:\n  type: fzzy\n",
                 "controller.type = fzzy: must be one of {fnn, fuzzy, pi, constant, pi_gpm, mpc}"},
         BadCase{"bad_backend", "hal:\n  force_source: kistler\n",
-                "hal.force_source = kistler: must be one of {emulated, socketcan}"},
+                "hal.force_source = kistler: must be one of {emulated, socketcan, comedi}"},
         BadCase{"section_not_a_mapping", "shutdown: 5\n", "cncfnnd.yaml:1:11: shutdown = 5: must be a mapping"},
         BadCase{"fmin_above_fmax", "supervisor:\n  override_min_pct: 160\n",
                 "cncfnnd.yaml:2:21: supervisor.override_min_pct = 160: must not exceed override_max_pct (150)"},

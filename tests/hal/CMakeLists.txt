@@ -53,6 +53,7 @@ if(TARGET test_comedi_scan_decoder)
   set_target_properties(test_comedi_scan_decoder PROPERTIES ENABLE_EXPORTS ON)
 endif()
 if(CNCFNN_HAVE_COMEDI)
+  cncfnn_add_test(test_comedi_force_source SOURCES comedi_force_source_test.cpp LIBS cncfnn_hal_comedi cncfnn_daemon_backends)
   cncfnn_add_test(test_comedi_comedilib_agreement SOURCES comedi_comedilib_agreement_test.cpp
     LIBS cncfnn_hal_comedi_logic PkgConfig::COMEDILIB)
 endif()

@@ -54,7 +54,10 @@ deb=$(find "$work/cpack" -maxdepth 1 -name 'cncfnn_*.deb' | head -n 1)
 [[ -n "$deb" ]] || fail "cpack made no cncfnn_*.deb"
 dpkg-deb --info "$deb"
 depends=$(dpkg-deb -f "$deb" Depends)
-for lib in liblcm libspdlog libyaml-cpp libsystemd systemd; do
+libs=(liblcm libspdlog libyaml-cpp libsystemd systemd)
+# The comedi force source, where the build has it (dpkg-shlibdeps adds libcomedi0).
+if ldd "$build/daemon/cncfnnd" | grep -q 'libcomedi\.so'; then libs+=(libcomedi0); fi
+for lib in "${libs[@]}"; do
   [[ "$depends" == *"$lib"* ]] || fail "Depends lacks $lib: $depends"
 done
 [[ "$(dpkg-deb --ctrl-tarfile "$deb" | tar -xO ./conffiles)" == /etc/cncfnn/cncfnnd.yaml ]] ||
