@@ -60,6 +60,7 @@ constexpr int kLoopPeriodUs = 4000;  // what the TCG VM holds (tests/hil/daemon_
 constexpr int kScanRateHz = 2000;
 constexpr int kBufferKib = 4;  // 4096 B / (3 channels * 2 B) = 682 scans = 0.34 s at 2 kHz
 constexpr double kStopS = 1.0;  // SIGSTOP: well past the buffer's 0.34 s
+constexpr int kWavePeriods = 10;  // of the waveform observed
 
 bool is_mode(const cncfnn_lcm::status_t& s, SupervisorMode m) { return s.mode == static_cast<int8_t>(m); }
 
@@ -188,7 +189,7 @@ TEST_F(DaemonOnComedi, ReadsTheWaveformAndFaultsReachTheSafeState) {
   ASSERT_TRUE(start(d, "1"));
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   const std::int64_t wave_from = hal::monotonic_ns();
-  std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int>(6 * kPeriodS * 1000)));
+  std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int>(kWavePeriods * kPeriodS * 1000)));
   const std::int64_t wave_to = hal::monotonic_ns();
   d->signal(SIGSTOP);
   std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int>(kStopS * 1000)));
@@ -211,40 +212,50 @@ TEST_F(DaemonOnComedi, ReadsTheWaveformAndFaultsReachTheSafeState) {
     stale_cycles += (r.msg.sensor_faults & hal::kSensorFaultStale) != 0;
     if (r.msg.samples > 0) wave.emplace_back((r.msg.t_ns - wave_from) / kS, r.msg.force_raw_n);
   }
-  ASSERT_GT(wave.size(), 100u);
+  // A loaded VM runs the 4 ms loop late, and comedi_test fills its buffer once
+  // per jiffy: about 70 to 110 cycles a second bring scans there.
+  ASSERT_GT(wave.size(), 40u);
   double lo = 1e9, hi = 0.0;
   for (const auto& [t, f] : wave) lo = std::min(lo, f), hi = std::max(hi, f);
-  // Minima of the sawtooth's |value| (sqrt(F^2 - (A k)^2) < 10 % of A k): one cluster per period.
+  // Minima of the sawtooth's |value| (sqrt(F^2 - (A k)^2) < 20 % of A k): one cluster per period.
   const double ak = kAmplitudeV * kNPerV;
   std::vector<double> centres;
   double first = -1.0, last = -1.0;
   for (const auto& [t, f] : wave) {
     const double saw = std::sqrt(std::max(0.0, f * f - ak * ak));
-    if (saw >= 0.1 * ak) continue;
+    if (saw >= 0.2 * ak) continue;
     if (last >= 0.0 && t - last > kPeriodS / 4) {
-      centres.push_back((first + last) / 2);
+      // (a cluster cut by the window's start, or its end: not pushed, its centre would be off)
+      if (first > kPeriodS / 4) centres.push_back((first + last) / 2);
       first = -1.0;
     }
     if (first < 0.0) first = t;
     last = t;
   }
-  std::vector<double> periods;
-  for (std::size_t i = 1; i < centres.size(); ++i) periods.push_back(centres[i] - centres[i - 1]);
-  std::sort(periods.begin(), periods.end());
-  const double period = periods.empty() ? -1.0 : periods[periods.size() / 2];
+  // The period over all minima seen: their span over the number of periods in it
+  // (counted with the median step, so that a minimum the loop missed does not count).
+  std::vector<double> steps;
+  for (std::size_t i = 1; i < centres.size(); ++i) steps.push_back(centres[i] - centres[i - 1]);
+  std::sort(steps.begin(), steps.end());
+  long n_periods = 0;
+  double period = -1.0;
+  if (!steps.empty()) {
+    n_periods = std::lround((centres.back() - centres.front()) / steps[steps.size() / 2]);
+    if (n_periods > 0) period = (centres.back() - centres.front()) / static_cast<double>(n_periods);
+  }
   std::printf("HIL-COMEDI waveform: %zu cycles over %.2f s, |F| from %.2f N to %.2f N (expected %.2f N and %.2f N: "
-              "A = %.3f V, k = %.0f N/V), period %.4f s (median of %zu, expected %.4f s), fault bits 0x%X "
+              "A = %.3f V, k = %.0f N/V), period %.4f s (%zu minima over %ld periods, expected %.4f s), fault bits 0x%X "
               "(stale in %d of %d cycles)\n",
               wave.size(), (wave_to - wave_from) / kS, lo, hi, ak, std::sqrt(2.0) * ak, kAmplitudeV, kNPerV, period,
-              periods.size(), kPeriodS, wave_faults, stale_cycles, wave_cycles);
+              centres.size(), n_periods, kPeriodS, wave_faults, stale_cycles, wave_cycles);
   // A stall of the emulation can starve the stream past the stale timeout:
   // that is the right verdict, but it must stay rare; nothing else may show.
   EXPECT_EQ(wave_faults & ~static_cast<std::uint32_t>(hal::kSensorFaultStale), 0u);
   EXPECT_LE(stale_cycles, wave_cycles / 10);
   EXPECT_NEAR(lo, ak, 0.03 * ak);
   EXPECT_NEAR(hi, std::sqrt(2.0) * ak, 0.05 * ak);  // the newest sample per cycle misses the very end
-  EXPECT_GE(periods.size(), 3u);
-  EXPECT_NEAR(period, kPeriodS, 0.05 * kPeriodS);
+  EXPECT_GE(n_periods, kWavePeriods / 2);
+  EXPECT_NEAR(period, kPeriodS, 0.03 * kPeriodS);
 
   dump_csv(run1, resumed, "comedi-run1.csv");
   // The overrun: read() said EPIPE after SIGCONT.
