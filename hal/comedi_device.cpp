@@ -58,6 +58,18 @@ ComediPolynomial converter(comedi_t* dev, unsigned subdev, unsigned chan, unsign
   return out;
 }
 
+// comedi_command_test until it passes as is: its steps 3 and 4 adjust the
+// arguments to what the board can (e.g. the fastest conversion for
+// convert_arg 0) and say so. 0 = accepted; else the step that refused.
+int test_command(comedi_t* dev, comedi_cmd& cmd) {
+  int test = 0;
+  for (int i = 0; i < 5; ++i) {
+    test = comedi_command_test(dev, &cmd);
+    if (test != 3 && test != 4) break;
+  }
+  return test;
+}
+
 }  // namespace
 
 ComediDevice::~ComediDevice() { close(); }
@@ -176,9 +188,7 @@ ComediScanLayout ComediDevice::open(const ComediConfig& c) {
     fail(where + sub + " cannot stream timed scans (neither scan_begin TRIG_TIMER nor TRIG_FOLLOW with convert TRIG_TIMER)");
   }
   comedi_cmd cmd = command();
-  int test = 0;
-  for (int i = 0; i < 3 && (test = comedi_command_test(dev, &cmd)) > 0 && test != 3; ++i) {
-  }
+  const int test = test_command(dev, cmd);
   if (test != 0 || cmd.scan_begin_src != scan_begin_src_ || cmd.stop_src != TRIG_NONE) {
     if (test == 5) {
       fail("hal.comedi.channel_x/y/z: " + sub +
@@ -189,14 +199,11 @@ ComediScanLayout ComediDevice::open(const ComediConfig& c) {
          " does not accept a timed streaming command for these channels (comedi_command_test returned " +
          std::to_string(test) + ")");
   }
-  // What the driver made of the period (rounded to its clock).
-  if (scan_begin_src_ == TRIG_TIMER) {
-    scan_period_ns_ = cmd.scan_begin_arg;
-    layout.scan_period_ns = cmd.scan_begin_arg;
-  } else {
-    convert_ns_ = cmd.convert_arg;
-    layout.scan_period_ns = static_cast<std::int64_t>(cmd.convert_arg) * chanlist_len_;
-  }
+  // What the driver made of the period (rounded to its clock); start() sends exactly this.
+  scan_period_ns_ = cmd.scan_begin_arg;
+  convert_ns_ = cmd.convert_arg;
+  layout.scan_period_ns = scan_begin_src_ == TRIG_TIMER ? static_cast<std::int64_t>(cmd.scan_begin_arg)
+                                                        : static_cast<std::int64_t>(cmd.convert_arg) * chanlist_len_;
   layout.stale_timeout_ns = c.stale_timeout_us * 1000;
 
   fd_ = comedi_fileno(dev);
@@ -225,7 +232,7 @@ comedi_cmd ComediDevice::command() {
   cmd.scan_begin_src = scan_begin_src_;
   cmd.scan_begin_arg = scan_period_ns_;  // TRIG_FOLLOW: 0
   cmd.convert_src = convert_src_;
-  cmd.convert_arg = convert_ns_;  // 0 with a scan timer: raised to the board's fastest by comedi_command_test
+  cmd.convert_arg = convert_ns_;  // first 0 with a scan timer: comedi_command_test raises it to the board's fastest
   cmd.scan_end_src = TRIG_COUNT;
   cmd.scan_end_arg = chanlist_len_;
   cmd.stop_src = TRIG_NONE;
@@ -240,7 +247,7 @@ void ComediDevice::start() {
   comedi_t* dev = as_comedi(dev_);
   comedi_cancel(dev, subdevice_);  // a command of a previous activation, and its buffered scans
   comedi_cmd cmd = command();
-  if (comedi_command_test(dev, &cmd) != 0 || comedi_command(dev, &cmd) < 0) {
+  if (test_command(dev, cmd) != 0 || comedi_command(dev, &cmd) < 0) {
     throw std::runtime_error("comedi force source: comedi_command on subdevice " + std::to_string(subdevice_) +
                              " failed: " + comedi_error());
   }
