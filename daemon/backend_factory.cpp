@@ -8,6 +8,9 @@
 #ifdef CNCFNN_HAVE_LINUXCNC
 #include "hal/linuxcnc_hal_component.hpp"
 #endif
+#ifdef CNCFNN_HAVE_COMEDI
+#include "hal/comedi_force_source.hpp"
+#endif
 
 #include <memory>
 #include <stdexcept>
@@ -65,6 +68,17 @@ Backends make_backends(const BackendConfig& config) {
 #else
                           (void)c;
                           no_linuxcnc("hal.force_source");
+#endif
+                        },
+                        [&](const ComediForceConfig& c) {
+#ifdef CNCFNN_HAVE_COMEDI
+                          b.force = std::make_unique<hal::ComediForceSource>(c.comedi);
+                          b.force_name = "comedi";
+#else
+                          (void)c;
+                          throw std::runtime_error(
+                              "hal.force_source = comedi: this cncfnnd was built without the comedi force source "
+                              "(libcomedi-dev was not found at build time; docs/hardware.md)");
 #endif
                         }},
              config.force);

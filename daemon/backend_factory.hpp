@@ -11,6 +11,7 @@
 #include "sim/embedded_machine.hpp"
 #include "sim/emulated_force_source.hpp"
 #include "hal/force_source.hpp"
+#include "hal/comedi_config.hpp"
 #include "hal/linuxcnc_config.hpp"
 #include "hal/socketcan_config.hpp"
 
@@ -35,7 +36,13 @@ struct LinuxCncForceConfig {
   hal::LinuxCncConfig linuxcnc;
 };
 
-using ForceSourceConfig = std::variant<sim::EmulatedForceConfig, SocketCanForceConfig, LinuxCncForceConfig>;
+/// `comedi`: a DAQ card's analog inputs (docs/hardware.md).
+struct ComediForceConfig {
+  hal::ComediConfig comedi;
+};
+
+using ForceSourceConfig =
+    std::variant<sim::EmulatedForceConfig, SocketCanForceConfig, LinuxCncForceConfig, ComediForceConfig>;
 using CncConfig = std::variant<SimFanucConfig, SocketCanCncConfig, LinuxCncCncConfig>;
 
 struct BackendConfig {

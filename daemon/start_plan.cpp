@@ -20,6 +20,8 @@ BackendConfig backend_config(const DaemonConfig& c) {
     b.force = SocketCanForceConfig{c.hal.can};
   } else if (c.hal.force_source == ForceBackend::kLinuxCnc) {
     b.force = LinuxCncForceConfig{c.hal.linuxcnc};
+  } else if (c.hal.force_source == ForceBackend::kComedi) {
+    b.force = ComediForceConfig{c.hal.comedi};
   } else {
     b.force = c.simulation.injection;
   }

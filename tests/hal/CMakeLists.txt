@@ -67,3 +67,19 @@ else()
     set_tests_properties(${t} PROPERTIES LABELS "integration;linuxcnc" SKIP_RETURN_CODE 77)
   endforeach()
 endif()
+
+# The `comedi` force source: config messages, raw -> N and fault mapping
+# without a device (unit); against comedi_test in the VM: tests/hil.
+cncfnn_add_test(test_comedi_config SOURCES comedi_config_test.cpp LIBS cncfnn_hal_comedi_logic cncfnn_daemon_config)
+cncfnn_add_test(test_comedi_scan_decoder
+  SOURCES comedi_scan_decoder_test.cpp $<TARGET_OBJECTS:cncfnn_alloc_lock_counter>
+  LIBS cncfnn_hal_comedi_logic ${CMAKE_DL_LIBS}
+  SKIP_UNDER thread REASON "its pthread lock interposers hide every lock from TSan, which would then report false races")
+if(TARGET test_comedi_scan_decoder)
+  set_target_properties(test_comedi_scan_decoder PROPERTIES ENABLE_EXPORTS ON)
+endif()
+if(CNCFNN_HAVE_COMEDI)
+  cncfnn_add_test(test_comedi_force_source SOURCES comedi_force_source_test.cpp LIBS cncfnn_hal_comedi cncfnn_daemon_backends)
+  cncfnn_add_test(test_comedi_comedilib_agreement SOURCES comedi_comedilib_agreement_test.cpp
+    LIBS cncfnn_hal_comedi_logic PkgConfig::COMEDILIB)
+endif()
