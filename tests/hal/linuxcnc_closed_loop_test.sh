@@ -83,7 +83,11 @@ lcnc_start "$src"
 # setpriv), so a loaded host does not freeze the force for tens of ms (seen
 # without it: a 100 ms gap in the plant's samples, a tooth peak of 299 N).
 plant_prio=()
-[ "$(id -u)" -eq 0 ] && plant_prio=(chrt -f 40)
+if [ "$(id -u)" -eq 0 ] && chrt -f 40 true 2>/dev/null; then
+  plant_prio=(chrt -f 40)
+else
+  echo "WARNING: the plant runs without SCHED_FIFO (not root or not allowed): its force may stall on a loaded host"
+fi
 start_plant() {  # LOG
   (cd "$work" && exec "${plant_prio[@]}" "${user_cmd[@]}" "$plant" plant "$src/sim/data/materials.yaml" "$1" "${stock[@]}" \
      > "$work/plant.log" 2>&1) &
