@@ -134,6 +134,10 @@ void fnn_schema(SchemaVisitor& v, core::FnnFeedControllerConfig& c) {
         c.error_rate_filter_s, Range::closed(0.0, 10.0));
   field(v, {"output_gain_pct", "%", "wf: override change per universe unit per step"}, c.output_gain_pct,
         Range::open_closed(0.0, 100.0));
+  field(v, {"error_wall_pct", "%", "|e| beyond this % of the reference is amplified (the error wall)"},
+        c.error_wall_pct, Range::closed(0.0, 100.0));
+  field(v, {"error_wall_gain", "", "extra slope of e beyond the wall (0: off; docs/adaptation.md)"},
+        c.error_wall_gain, Range::closed(0.0, 1000.0));
   field(v, {"feedback_error_gain_pct_per_n", "%/N", "K_e of the learning error"}, c.feedback_error_gain_pct_per_n,
         Range::open_closed(0.0, 100.0));
   field(v, {"reference_time_constant_s", "s", "T_ref of the reference response"}, c.reference_time_constant_s,

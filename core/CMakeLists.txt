@@ -10,6 +10,7 @@ add_library(cncfnn_core STATIC
   combined_learning_config.cpp
   combined_learner.cpp
   fnn_model.cpp
+  fnn_error_wall.cpp
   fnn_feed_controller.cpp
   fnn_model_text.cpp
 )

@@ -88,6 +88,16 @@ std::vector<std::string> FnnFeedControllerConfig::problems() const {
     s << "error_rate_filter_s = " << error_rate_filter_s << ": must be in [0, 10]";
     p.push_back(s.str());
   }
+  if (!(error_wall_pct >= 0.0) || !(error_wall_pct <= 100.0)) {
+    std::ostringstream s;
+    s << "error_wall_pct = " << error_wall_pct << ": must be in [0, 100]";
+    p.push_back(s.str());
+  }
+  if (!(error_wall_gain >= 0.0) || !(error_wall_gain <= 1000.0)) {
+    std::ostringstream s;
+    s << "error_wall_gain = " << error_wall_gain << ": must be in [0, 1000]";
+    p.push_back(s.str());
+  }
   positive(p, "reference_gain_n_per_pct", reference_gain_n_per_pct, 1e4);
   positive(p, "gain_scale_min", gain_scale_min, 1.0);
   if (!(gain_scale_max >= 1.0) || !(gain_scale_max <= 100.0)) {
@@ -197,7 +207,9 @@ FeedControlOutput FnnFeedController::step(const FeedControlInput& in) noexcept {
   }
   last_force_n_ = in.force_n;
   have_last_force_ = true;
-  x_(0) = e;
+  // The network sees the error behind the wall (PI-like inside the band,
+  // steeper beyond); the learner's teacher r below keeps the true error.
+  x_(0) = error_behind_wall(e, in.reference_n, config_.error_wall_pct / 100.0, config_.error_wall_gain);
   x_(1) = ec;
   // Did the CNC carry out the last step's command? (No when the supervisor
   // clamped or slew-limited it, or the CNC is on feed hold.)

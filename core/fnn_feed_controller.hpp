@@ -36,6 +36,10 @@
 // on a valid estimate, rate-limited, and is held otherwise. The learner's joint
 // bound is computed on the network's output, so it holds whatever the scale
 // (docs/zhou-fnn.md, "Scheduled output scaling and the joint bound").
+// Error wall (error_wall_pct, error_wall_gain): e beyond a band around the
+// reference reaches the network (1 + gain) times amplified, so the rules
+// react to a step-up harder than the PI-like surface near ZO
+// (core/fnn_error_wall.hpp; the learner's teacher keeps the true error).
 // With learning off the same class is the fixed Table-1 "fuzzy" controller.
 //
 // The output gain wf is per controller step. The step period is this
@@ -51,6 +55,7 @@
 #include "core/combined_learner.hpp"
 #include "core/combined_learning_config.hpp"
 #include "core/feed_controller.hpp"
+#include "core/fnn_error_wall.hpp"
 #include "core/fnn_model.hpp"
 #include "core/fnn_network.hpp"
 #include "core/process_gain_estimator.hpp"
@@ -97,6 +102,12 @@ struct FnnFeedControllerConfig {
   /// docs/adaptation.md, "Why fnn and fuzzy hunted").
   double error_rate_filter_s = 0.0;
   double output_gain_pct = 3.0;             ///< wf: override change per universe unit per step
+  /// The error wall (core/fnn_error_wall.hpp): beyond error_wall_pct of the
+  /// reference the e input is amplified by 1 + error_wall_gain, so the rules
+  /// react to a step-up more strongly than the PI-like surface near ZO
+  /// (docs/adaptation.md, "The error wall"). error_wall_gain 0: off.
+  double error_wall_pct = 3.0;
+  double error_wall_gain = 4.0;
   double feedback_error_gain_pct_per_n = 0.015;  ///< K_e
   double reference_time_constant_s = 0.05;  ///< T_ref of the reference response
   int learning_delay_steps = 4;             ///< credit delay (about the dead time), 0..kMaxLearningDelay

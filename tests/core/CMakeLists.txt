@@ -7,6 +7,7 @@ cncfnn_add_test(test_recursive_least_squares SOURCES recursive_least_squares_tes
 cncfnn_add_test(test_combined_learner SOURCES combined_learner_test.cpp LIBS cncfnn_core)
 cncfnn_add_test(test_no_allocation SOURCES no_allocation_test.cpp ${PROJECT_SOURCE_DIR}/tests/support/allocation_counter.cpp LIBS cncfnn_core)
 cncfnn_add_test(test_fnn_feed_controller SOURCES fnn_feed_controller_test.cpp ${PROJECT_SOURCE_DIR}/tests/support/allocation_counter.cpp LIBS cncfnn_core)
+cncfnn_add_test(test_fnn_error_wall SOURCES fnn_error_wall_test.cpp ${PROJECT_SOURCE_DIR}/tests/support/allocation_counter.cpp LIBS cncfnn_core)
 cncfnn_add_test(test_fnn_gain_scheduling SOURCES fnn_gain_scheduling_test.cpp ${PROJECT_SOURCE_DIR}/tests/support/allocation_counter.cpp LIBS cncfnn_core)
 cncfnn_add_test(test_safety_supervisor SOURCES safety_supervisor_test.cpp LIBS cncfnn_core)
 cncfnn_add_test(test_fnn5_membership SOURCES fnn5_membership_test.cpp LIBS cncfnn_core)

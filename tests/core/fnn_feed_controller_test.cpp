@@ -45,6 +45,9 @@ FnnFeedControllerConfig lagged_plant_config() {
   c.error_range_n = 300.0;
   c.error_rate_range_n_per_s = 20000.0;
   c.output_gain_pct = 0.5;
+  // The error wall is tuned on the simulator's loop, like the ranges above;
+  // on this undamped plant it limit-cycles (ErrorWallNeedsTheLoopsMargin).
+  c.error_wall_gain = 0.0;
   return c;
 }
 
@@ -82,6 +85,20 @@ TEST(FnnFeedController, ClosedLoopHoldsTheReferenceThroughADepthStep) {
     EXPECT_NEAR(r.final_override_pct, 100.0 / 1.6, 5.0) << ctl.name();
     EXPECT_LT(r.peak_after_step_n, 1.6 * 750.0) << ctl.name();
   }
+}
+
+TEST(FnnFeedController, ErrorWallNeedsTheLoopsMargin) {
+  // The wall multiplies the integral action beyond its band by 1 + gain. This
+  // plant answers every 8 ms step undamped, and with its scaling the fixed
+  // loop has no margin for that: the shipped wall (4 at 3 %) leaves the
+  // force off the reference (docs/adaptation.md, "The error wall", limits).
+  FnnFeedControllerConfig c = lagged_plant_config();
+  c.learning = false;
+  c.error_wall_gain = FnnFeedControllerConfig{}.error_wall_gain;
+  c.error_wall_pct = FnnFeedControllerConfig{}.error_wall_pct;
+  FnnFeedController ctl(c);
+  const LoopResult r = run_loop(ctl, 1.0);
+  EXPECT_GT(std::abs(r.final_force_n - 750.0), 0.05 * 750.0) << r.final_force_n;
 }
 
 TEST(FnnFeedController, PapersEquation56SignWithTable1IsPositiveFeedback) {

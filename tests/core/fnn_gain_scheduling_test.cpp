@@ -57,6 +57,7 @@ FnnFeedControllerConfig scheduled_config(GainSource source = GainSource::kIdenti
   c.secant_exponent = 1.0;  // this plant: F = g u depth, exactly proportional
   c.identifier.prior_gain_n_per_pct = kReferenceGain;
   c.identifier.delay_steps = 3;
+  c.error_wall_gain = 0.0;  // tuned on the simulator's loop, like the ranges (fnn_feed_controller_test.cpp)
   return c;
 }
 
