@@ -48,9 +48,13 @@ CombinedLearningConfig default_feed_learning_config() {
   // perturbation of the fixed one, whose loop is stable. One label (2 units)
   // for a consequent is the size of change the paper's Table 3 shows.
   c.consequent_trust_region = 2.0;
-  c.centre_trust_region = 0.5;
-  c.width_ratio_min = 0.7;
-  c.width_ratio_max = 1.5;
+  // Centres within 0.2 and widths within [0.9, 1.1] (were 0.5 and [0.7, 1.5]):
+  // moved terms change the slope near ZO, the small-signal gain; with the
+  // error wall the wider regions let the learned loop limit-cycle on the
+  // stiffest suite process (docs/adaptation.md, "Tighter antecedent trust").
+  c.centre_trust_region = 0.2;
+  c.width_ratio_min = 0.9;
+  c.width_ratio_max = 1.1;
   // SN: a memory of 2000 steps (16 s). With lambda = 0.995 (1.6 s) the
   // consequents followed every few seconds of error: one more fast integrator
   // in the loop, a slow override wander of 2-3 % on the wear processes
