@@ -642,7 +642,7 @@ TEST_F(DaemonIntegration, TeachInSetsTheReferenceToTheLargestForceOfTheCutAtTheP
 // back with what it had learned.
 TEST_F(DaemonIntegration, AToolChangeSwitchesReferenceLimitsTeethAndModelFromTheToolTableWithoutARestart) {
   std::ofstream(dir_ / "state" / "tools.yaml")
-      << "tools:\n  - {number: 1, reference_n: 700}\n"
+      << "tools:\n  - {number: 1, reference_n: 450}\n"  // reachable: T1 regulates (and learns)
          "  - {number: 7, reference_n: 250, override_min_pct: 80, teeth: 3, model: model-t7.txt}\n";
   LcmCapture cap(capture_url_);
   ASSERT_TRUE(cap.good());
@@ -650,11 +650,11 @@ TEST_F(DaemonIntegration, AToolChangeSwitchesReferenceLimitsTeethAndModelFromThe
   ASSERT_TRUE(d.wait_for_output("control socket", 10.0)) << d.output();
   const fs::path sock = dir_ / "state" / "control.sock";
   const fs::path out = dir_ / "ctl.txt";
-  ASSERT_TRUE(d.wait_for_output("tool 1: reference 700 N", 5.0)) << d.output();  // the CNC's T1
+  ASSERT_TRUE(d.wait_for_output("tool 1: reference 450 N", 5.0)) << d.output();  // the CNC's T1
   CtlResult st = status_once_controlling(sock, out);
-  EXPECT_NE(st.out.find("\"reference_n\":700.0"), std::string::npos) << st.out;
+  EXPECT_NE(st.out.find("\"reference_n\":450.0"), std::string::npos) << st.out;
   EXPECT_NE(st.out.find("\"model\":\"model.txt\""), std::string::npos) << st.out;
-  sleep_s(1.5);  // T1 learns
+  sleep_s(2.0);  // T1 learns
   const CtlResult t7 = cncfnnctl(sock, "tool 7", out);
   ASSERT_EQ(t7.exit_code, 0) << t7.out;
   EXPECT_NE(t7.out.find("tool 7: reference 250 N, FMIN 80 %, FMAX 150 %, 3 teeth, model model-t7.txt (new: the default "
@@ -662,7 +662,9 @@ TEST_F(DaemonIntegration, AToolChangeSwitchesReferenceLimitsTeethAndModelFromThe
             std::string::npos)
       << t7.out;
   ASSERT_TRUE(d.wait_for_output("model-t7.txt live; the previous tool's model saved to", 2.0)) << d.output();
-  EXPECT_TRUE(fs::exists(dir_ / "state" / "model.txt"));  // T1's learning kept at the change
+  // T1's learning saved to its file at the change.
+  const std::uint64_t t1_at_change = config::load_model((dir_ / "state" / "model.txt").string()).learner.updates;
+  EXPECT_GT(t1_at_change, 0u);
   sleep_s(2.5);  // T7 cuts and learns with its own rules
   st = cncfnnctl(sock, "status", out);
   EXPECT_NE(st.out.find("\"tool\":7"), std::string::npos) << st.out;
@@ -678,7 +680,7 @@ TEST_F(DaemonIntegration, AToolChangeSwitchesReferenceLimitsTeethAndModelFromThe
   sleep_s(0.5);
   st = cncfnnctl(sock, "status", out);
   EXPECT_NE(st.out.find("\"tool\":1"), std::string::npos) << st.out;
-  EXPECT_NE(st.out.find("\"reference_n\":700.0"), std::string::npos) << st.out;
+  EXPECT_NE(st.out.find("\"reference_n\":450.0"), std::string::npos) << st.out;
   EXPECT_NE(st.out.find("\"fmin_pct\":40,\"fmax_pct\":150,\"teeth\":2,\"model\":\"model.txt\""),
             std::string::npos)
       << st.out;
@@ -686,16 +688,17 @@ TEST_F(DaemonIntegration, AToolChangeSwitchesReferenceLimitsTeethAndModelFromThe
   ASSERT_EQ(d.wait_exit(10.0), 0) << d.output();
   EXPECT_NE(d.output().find("model saved to " + (dir_ / "state" / "model.txt").string()), std::string::npos)
       << d.output();
-  // T7's model learned in its 2.5 s and was saved to its own file at the change back.
-  const core::FnnModel t7_model = config::load_model((dir_ / "state" / "model-t7.txt").string());
-  EXPECT_GT(t7_model.learner.updates, 10u);  // few: at its FMIN most steps are not credited (not carried out)
-  // T1's model came back from its file at `tool 9` with what T1 had learned, and learned on.
+  // T1's model came back from its file at `tool 9` exactly as T1 left it: nothing of T7's
+  // time (periodic saves included) was written to T1's file.
   const auto at = t9.out.find("model model.txt (");
   ASSERT_NE(at, std::string::npos) << t9.out;
-  const std::uint64_t t1_updates_back = std::stoull(t9.out.substr(at + 17));
-  EXPECT_GT(t1_updates_back, 0u) << t9.out;
+  EXPECT_EQ(std::stoull(t9.out.substr(at + 17)), t1_at_change) << t9.out;
+  // T7's own file holds T7's model: the default model plus what T7 learned at its FMIN
+  // (little: steps the CNC did not carry out are not credited), not T1's.
+  const core::FnnModel t7_model = config::load_model((dir_ / "state" / "model-t7.txt").string());
+  EXPECT_LT(t7_model.learner.updates, t1_at_change);
   const core::FnnModel t1_model = config::load_model((dir_ / "state" / "model.txt").string());
-  EXPECT_GE(t1_model.learner.updates, t1_updates_back);
+  EXPECT_GE(t1_model.learner.updates, t1_at_change);  // and T1 learned on from there
   // While T7 cut, its FMIN held: a 250 N reference asks for less feed than 80 %.
   int controlled = 0;
   int at_fmin = 0;
