@@ -15,6 +15,9 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/scenarios/ DESTINATION ${CMAKE_INSTALL_D
 file(GLOB cncfnn_docs ${PROJECT_SOURCE_DIR}/docs/*.md)
 install(FILES ${PROJECT_SOURCE_DIR}/README.md ${cncfnn_docs} DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(FILES copyright DESTINATION ${CMAKE_INSTALL_DOCDIR})
+# Examples a machine's integrator copies (docs/linuxcnc.md, docs/hardware.md).
+install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/linuxcnc ${CMAKE_CURRENT_SOURCE_DIR}/comedi
+  DESTINATION ${CMAKE_INSTALL_DOCDIR}/examples)
 # Debian wants a changelog (native package: changelog.gz), compressed without a timestamp.
 find_program(GZIP_EXECUTABLE gzip REQUIRED)
 string(TIMESTAMP cncfnn_changelog_date "%a, %d %b %Y %H:%M:%S +0000" UTC)

@@ -85,7 +85,9 @@ for page in man8/cncfnnd.8 man5/cncfnnd.yaml.5 man1/fnnctl.1 man1/cncfnn-sim.1 m
   [[ -f /usr/share/man/$page.gz ]] || fail "man page $page.gz missing"
 done
 for f in /usr/share/cncfnn/materials.yaml /usr/share/cncfnn/scenarios/fig05_depth_steps_up.yaml \
-         /usr/share/doc/cncfnn/daemon.md /usr/lib/sysusers.d/cncfnn.conf "$unit"; do
+         /usr/share/doc/cncfnn/daemon.md /usr/lib/sysusers.d/cncfnn.conf "$unit" \
+         /usr/share/doc/cncfnn/examples/linuxcnc/cncfnn.hal /usr/share/doc/cncfnn/examples/linuxcnc/cncfnn.ini \
+         /usr/share/doc/cncfnn/examples/comedi/comedi.conf /usr/share/doc/cncfnn/examples/comedi/60-cncfnn-comedi.rules; do
   [[ -f "$f" ]] || fail "$f missing"
 done
 if [[ -f "$build/daemon/cncfnn-lcmtypes.jar" ]]; then
@@ -101,6 +103,16 @@ say "cncfnnd --check-config /etc/cncfnn/cncfnnd.yaml"
 say "systemd-analyze verify $unit"
 verify_out=$(systemd-analyze verify "$unit" 2>&1) || { echo "$verify_out"; fail "systemd-analyze verify"; }
 [[ -z "$verify_out" ]] || { echo "$verify_out"; fail "systemd-analyze verify printed findings"; }
+
+# The shipped comedi drop-in (docs/hardware.md) as an integrator installs it: the unit
+# with it still verifies without a finding.
+dropin=/etc/systemd/system/cncfnnd.service.d
+say "systemd-analyze verify $unit with the comedi drop-in"
+mkdir -p "$dropin"
+cp /usr/share/doc/cncfnn/examples/comedi/comedi.conf "$dropin/comedi.conf"
+verify_out=$(systemd-analyze verify "$unit" 2>&1) || { rm -rf "$dropin"; echo "$verify_out"; fail "systemd-analyze verify with the comedi drop-in"; }
+rm -rf "$dropin"
+[[ -z "$verify_out" ]] || { echo "$verify_out"; fail "systemd-analyze verify with the comedi drop-in printed findings"; }
 
 say "systemd-analyze security --offline=true $unit"
 systemd-analyze security --offline=true "$unit" >"$work/security.txt" 2>&1 || true
