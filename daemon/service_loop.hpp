@@ -7,7 +7,6 @@
 // every counter once a second (cncfnn_lcm::health_t on CNCFNN_HEALTH).
 
 #include <signal.h>
-#include <Eigen/Core>
 #include <spdlog/logger.h>
 
 #include <cstdint>
@@ -17,7 +16,6 @@
 #include <string>
 #include <string_view>
 
-#include "core/fnn_shape.hpp"
 #include "control/operator_request.hpp"
 #include "daemon/control_protocol.hpp"
 #include "daemon/control_server.hpp"

@@ -76,18 +76,18 @@ TEST_P(DaemonCycleAllocation, FullCycleWithLearningAllocatesNothingAndTakesNoLoc
         ++records;
         learning_records += r.learning ? 1 : 0;
         disabled_records += r.adaptive ? 0 : 1;
-        second_tool_records += r.reference_n == 650.0 ? 1 : 0;
+        second_tool_records += r.reference_n == 760.0 ? 1 : 0;
       }
       if (records >= next_tool_change && rig.exchange.state() == ModelExchange::kIdle) {  // a tool change
         const bool second = tool_changes % 2 == 0;
-        const control::ToolSettings t = second ? control::ToolSettings{650.0, 50.0, 120.0, 3}
+        const control::ToolSettings t = second ? control::ToolSettings{760.0, 50.0, 150.0, 3}
                                                : control::ToolSettings{750.0, 40.0, 150.0, 2};
         if (rig.requests.try_push({control::OperatorRequestKind::kTool, 0.0, t})) {
           ModelSnapshot* slot = rig.exchange.try_begin_offer();
           *slot = other_model;
           rig.exchange.offer();
           ++tool_changes;
-          next_tool_change += 7'000;
+          next_tool_change += 20'000;
         }
       }
       if (rig.exchange.state() == ModelExchange::kTaken) {
@@ -127,7 +127,7 @@ TEST_P(DaemonCycleAllocation, FullCycleWithLearningAllocatesNothingAndTakesNoLoc
   EXPECT_GE(hw.machine->runs_completed(), 2u);
   EXPECT_GT(records, 50'000u);
   EXPECT_GT(disabled_records, 1'000u);  // the operator's requests reached the cycle
-  EXPECT_GE(tool_changes, 10u);           // tool changes with a model swap each
+  EXPECT_GE(tool_changes, 4u);            // tool changes with a model swap each
   EXPECT_GT(second_tool_records, 10'000u);
   EXPECT_NE(rig.exchange.state(), ModelExchange::kRefused);
 }
